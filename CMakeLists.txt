@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.16)
+project(ngrid VERSION 0.1.0 LANGUAGES C)
+
+option(BUILD_SHARED_LIBS "Build libngrid as a shared library" ON)
+option(NGRID_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(NGRID_BUILD_TESTS "Build the test suites" ON)
+option(NGRID_BUILD_TOOLS "Build ngrid-bench" ON)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes)
+  if(NGRID_WERROR)
+    add_compile_options(-Werror)
+  endif()
+endif()
+
+find_package(OpenCL REQUIRED)
+find_library(MATH_LIBRARY m)
+
+# Embed every cl/*.cl as a byte array in the build tree (never committed).
+set(NGRID_CL_SOURCES cl/physics.cl cl/ngrid_sort.cl cl/ngrid_gather.cl)
+set(NGRID_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.c)
+set(NGRID_CL_ABS "")
+foreach(f ${NGRID_CL_SOURCES})
+  list(APPEND NGRID_CL_ABS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
+endforeach()
+string(REPLACE ";" "," NGRID_CL_ARG "${NGRID_CL_ABS}")
+add_custom_command(
+  OUTPUT ${NGRID_EMBEDDED_C}
+  COMMAND ${CMAKE_COMMAND} "-DSOURCES=${NGRID_CL_ARG}" -DOUTPUT=${NGRID_EMBEDDED_C}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_cl.cmake
+  DEPENDS ${NGRID_CL_ABS} ${CMAKE_CURRENT_SOURCE_DIR}/tools/embed_cl.cmake
+  COMMENT "Embedding OpenCL kernel sources" VERBATIM)
+
+set(NGRID_LIB_SOURCES
+    src/context.c src/program.c src/sim.c src/params.c src/ngrid_method.c
+    src/scenes.c src/reference.c src/metrics.c ${NGRID_EMBEDDED_C})
+
+# One set of objects: the public library, and a static copy with the internal
+# symbols visible for the white-box tests.
+add_library(ngrid_objects OBJECT ${NGRID_LIB_SOURCES})
+set_target_properties(ngrid_objects PROPERTIES POSITION_INDEPENDENT_CODE ON
+                                               C_VISIBILITY_PRESET hidden)
+target_include_directories(ngrid_objects PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(ngrid_objects PUBLIC OpenCL::OpenCL)
+target_compile_definitions(ngrid_objects PRIVATE NGRID_BUILDING_LIBRARY)
+if(NOT BUILD_SHARED_LIBS)
+  target_compile_definitions(ngrid_objects PUBLIC NGRID_STATIC_DEFINE)
+endif()
+
+add_library(ngrid $<TARGET_OBJECTS:ngrid_objects>)
+add_library(ngrid::ngrid ALIAS ngrid)
+set_target_properties(ngrid PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0
+                                       C_VISIBILITY_PRESET hidden)
+target_include_directories(ngrid PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
+target_link_libraries(ngrid PRIVATE OpenCL::OpenCL)
+if(MATH_LIBRARY)
+  target_link_libraries(ngrid PRIVATE ${MATH_LIBRARY})
+endif()
+if(NOT BUILD_SHARED_LIBS)
+  target_compile_definitions(ngrid PUBLIC NGRID_STATIC_DEFINE)
+  target_link_libraries(ngrid PUBLIC OpenCL::OpenCL)
+endif()
+
+add_library(ngrid_internal STATIC $<TARGET_OBJECTS:ngrid_objects>)
+target_include_directories(ngrid_internal PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_compile_definitions(ngrid_internal PUBLIC NGRID_STATIC_DEFINE)
+target_link_libraries(ngrid_internal PUBLIC OpenCL::OpenCL)
+if(MATH_LIBRARY)
+  target_link_libraries(ngrid_internal PUBLIC ${MATH_LIBRARY})
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS ngrid LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ngrid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+if(NGRID_BUILD_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
+  add_subdirectory(tools)
+endif()
+if(NGRID_BUILD_TESTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/CMakeLists.txt)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,229 @@
+/* ngrid: real-time particle simulation on the neighborhood grid, in C99 + OpenCL.
+ *
+ * The one public header. Conventions (see also the README):
+ * - Every fallible function returns int: NGRID_OK (0) or a negative NGRID_ERR_*.
+ * - Only fixed-width integers, size_t, float, double, const char * and opaque
+ *   pointers cross the API: no struct by value, no union, no varargs.
+ * - Bulk data is caller-owned memory with an explicit element count.
+ * - *_destroy(NULL) is a no-op. The library never prints, aborts or exits:
+ *   it returns a status and leaves a message in ngrid_context_errmsg().
+ * - Threads: different contexts (each with its sims) may be used from
+ *   different threads at once; one context and its sims from one thread at a
+ *   time.
+ */
+#ifndef NGRID_NGRID_H
+#define NGRID_NGRID_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#if defined(NGRID_STATIC_DEFINE)
+#define NGRID_API
+#elif defined(_WIN32)
+#ifdef NGRID_BUILDING_LIBRARY
+#define NGRID_API __declspec(dllexport)
+#else
+#define NGRID_API __declspec(dllimport)
+#endif
+#elif defined(__GNUC__)
+#define NGRID_API __attribute__((visibility("default")))
+#else
+#define NGRID_API
+#endif
+
+/* ---- Version ------------------------------------------------------------ */
+
+#define NGRID_VERSION_MAJOR 0
+#define NGRID_VERSION_MINOR 1
+#define NGRID_VERSION_PATCH 0
+#define NGRID_VERSION_NUMBER \
+    (NGRID_VERSION_MAJOR * 10000 + NGRID_VERSION_MINOR * 100 + NGRID_VERSION_PATCH)
+#define NGRID_VERSION_STRING "0.1.0"
+
+/* The version the library was built as (may differ from the header's). */
+NGRID_API int ngrid_version_number(void);
+NGRID_API const char *ngrid_version_string(void);
+
+/* ---- Status codes (values pinned, never reused) ------------------------- */
+
+#define NGRID_OK 0
+#define NGRID_ERR_INVALID_ARG (-1)   /* NULL, unknown enum, out of bounds, NaN/Inf */
+#define NGRID_ERR_OUT_OF_MEMORY (-2) /* host or device allocation failed */
+#define NGRID_ERR_NO_DEVICE (-3)     /* no OpenCL platform/device matches */
+#define NGRID_ERR_BUILD (-4)         /* kernel build failed; errmsg has the log */
+#define NGRID_ERR_OPENCL (-5)        /* an OpenCL call failed; errmsg names it */
+#define NGRID_ERR_UNSUPPORTED (-6)   /* the device or build lacks a feature */
+#define NGRID_ERR_STATE (-7)         /* call not valid now */
+
+/* Static text for any int (unknown values get a generic text). Never NULL. */
+NGRID_API const char *ngrid_status_string(int status);
+
+/* ---- Devices and contexts ----------------------------------------------- */
+
+typedef struct ngrid_context ngrid_context;
+
+/* Number of OpenCL devices over all platforms; 0 when there are none. */
+NGRID_API int ngrid_device_count(void);
+
+/* Writes "platform / device" for device `index` (0..count-1) into buf,
+ * NUL-terminated and truncated to cap bytes (cap >= 1).
+ * Errors: INVALID_ARG (buf NULL, cap 0, index out of range). */
+NGRID_API int ngrid_device_name(int index, char *buf, size_t cap);
+
+/* Creates a context (device, queue, program cache) on the device that
+ * device_spec names:
+ *   NULL or ""  the environment variable NGRID_DEVICE if set, else the first
+ *               GPU, else the first device;
+ *   "3"         the device with that index (as ngrid_device_name counts);
+ *   "pthread"   the first device whose platform or device name contains the
+ *               text, case-insensitive.
+ * *out is set even on failure where memory allows, so ngrid_context_errmsg
+ * can explain it; destroy it either way.
+ * Errors: INVALID_ARG (out NULL), NO_DEVICE, OPENCL, OUT_OF_MEMORY. */
+NGRID_API int ngrid_context_create(const char *device_spec, ngrid_context **out);
+
+/* Destroys a context. Destroy its sims first. NULL is a no-op. */
+NGRID_API void ngrid_context_destroy(ngrid_context *ctx);
+
+/* "platform / device" of the context's device; "" if it has none. */
+NGRID_API const char *ngrid_context_device_name(const ngrid_context *ctx);
+
+/* The last detailed message left by a call on this context or its sims
+ * (a build log, the failing OpenCL call, the argument that was rejected).
+ * "" when nothing failed yet. ctx NULL gives a static text. */
+NGRID_API const char *ngrid_context_errmsg(const ngrid_context *ctx);
+
+/* ---- Simulations -------------------------------------------------------- */
+
+typedef struct ngrid_sim ngrid_sim;
+
+/* Methods (NGRID_PARAM_METHOD). */
+#define NGRID_METHOD_NEIGHBORHOOD_GRID 1
+#define NGRID_METHOD_UNIFORM_GRID 2
+#define NGRID_METHOD_BRUTE_FORCE 3
+
+/* Sorts of the neighborhood grid (NGRID_PARAM_SORT). */
+#define NGRID_SORT_FULL 1        /* bitonic per axis, every step */
+#define NGRID_SORT_INCREMENTAL 2 /* odd-even transposition passes */
+
+/* Integrators (NGRID_PARAM_INTEGRATOR). */
+#define NGRID_INTEGRATOR_EULER 1 /* the NVIDIA sample's: contact impulses, explicit Euler */
+#define NGRID_INTEGRATOR_SYMPLECTIC_EULER 2
+#define NGRID_INTEGRATOR_VERLET 3
+
+/* Particle shapes (NGRID_PARAM_SHAPE). */
+#define NGRID_SHAPE_SPHERE 1 /* circle in 2D */
+#define NGRID_SHAPE_BOX 2    /* axis-aligned, half-size R */
+
+/* Parameters. Integer ones (set/get_param_i) are 1xx, float ones 2xx. */
+#define NGRID_PARAM_METHOD 100
+#define NGRID_PARAM_NG_RADIUS 101 /* extended Moore radius r, 1..8 */
+#define NGRID_PARAM_SORT 102
+#define NGRID_PARAM_SORT_PASSES 103
+#define NGRID_PARAM_INTEGRATOR 104
+#define NGRID_PARAM_SHAPE 105
+#define NGRID_PARAM_SPECIALIZE 106
+#define NGRID_PARAM_TIME_STEP 200
+#define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
+#define NGRID_PARAM_SPRING 202
+#define NGRID_PARAM_DAMPING 203
+#define NGRID_PARAM_SHEAR 204
+#define NGRID_PARAM_ATTRACTION 205
+#define NGRID_PARAM_BOUNDARY_DAMPING 206
+#define NGRID_PARAM_GLOBAL_DAMPING 207
+#define NGRID_PARAM_GRAVITY_X 208
+#define NGRID_PARAM_GRAVITY_Y 209
+#define NGRID_PARAM_GRAVITY_Z 210
+#define NGRID_PARAM_BOX_MIN 211 /* same on every axis; must stay < BOX_MAX */
+#define NGRID_PARAM_BOX_MAX 212
+#define NGRID_PARAM_COLLIDER_X 213
+#define NGRID_PARAM_COLLIDER_Y 214
+#define NGRID_PARAM_COLLIDER_Z 215
+#define NGRID_PARAM_COLLIDER_RADIUS 216
+#define NGRID_PARAM_MAX_SPEED 217 /* speed clamp per step; 0 = off */
+
+/* Scenes (ngrid_sim_load_scene). */
+#define NGRID_SCENE_PAPER 1     /* the NVIDIA sample's cubic lattice, jittered */
+#define NGRID_SCENE_RANDOM 2    /* uniform in the box */
+#define NGRID_SCENE_CLUSTERED 3 /* a few dense blobs and a thin rest */
+#define NGRID_SCENE_DAM 4       /* a tall column that collapses */
+
+/* Phases (ngrid_sim_phase_ms). */
+#define NGRID_PHASE_ORGANIZE 1 /* sort, or hash + sort + cell ranges */
+#define NGRID_PHASE_GATHER 2   /* gather + collide */
+#define NGRID_PHASE_INTEGRATE 3
+#define NGRID_PHASE_TOTAL 4
+
+/* Metrics (ngrid_sim_measure), on the current state. */
+#define NGRID_METRIC_CONTACT_RECALL 1
+#define NGRID_METRIC_FORCE_ERROR 2
+#define NGRID_METRIC_KINETIC_ENERGY 3
+#define NGRID_METRIC_TOTAL_ENERGY 4
+#define NGRID_METRIC_MAX_PENETRATION 5
+#define NGRID_METRIC_ESCAPED 6
+#define NGRID_METRIC_NONFINITE 7
+
+#define NGRID_MAX_PARTICLES 16777216u
+
+/* Creates a simulation of particle_count (1..NGRID_MAX_PARTICLES) particles in
+ * dims (2 or 3) dimensions, with every parameter at its default and the
+ * particles at rest at the box centre until a scene or state is loaded.
+ * *out is NULL on failure; the reason is in ngrid_context_errmsg(ctx).
+ * Errors: INVALID_ARG, OUT_OF_MEMORY, BUILD, OPENCL. */
+NGRID_API int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
+                               ngrid_sim **out);
+
+/* Destroys a simulation (before its context). NULL is a no-op. */
+NGRID_API void ngrid_sim_destroy(ngrid_sim *sim);
+
+/* Sets or reads one parameter. A value outside ngrid_param_bounds, an unknown
+ * parameter or one of the wrong kind (i vs f) gives INVALID_ARG and leaves
+ * the simulation unchanged; a feature this build lacks gives UNSUPPORTED. */
+NGRID_API int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value);
+NGRID_API int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value);
+NGRID_API int ngrid_sim_get_param_i(const ngrid_sim *sim, int param, int64_t *value);
+NGRID_API int ngrid_sim_get_param_f(const ngrid_sim *sim, int param, double *value);
+
+/* The closed range [lo, hi] a parameter accepts. Errors: INVALID_ARG. */
+NGRID_API int ngrid_param_bounds(int param, double *lo, double *hi);
+
+/* Replaces the state with scene NGRID_SCENE_* generated from seed (the same
+ * seed gives the same scene on every platform) and sorts the grid fully. */
+NGRID_API int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed);
+
+/* pos and vel are count*dims floats, particle-major (numpy (count, dims)),
+ * in particle id order; count must equal the particle count.
+ * write: vel NULL sets zero velocity; NaN/Inf gives INVALID_ARG with the
+ * state unchanged; the grid is re-sorted fully. read: vel NULL skips it. */
+NGRID_API int ngrid_sim_write_state(ngrid_sim *sim, const float *pos, const float *vel,
+                                    size_t count);
+NGRID_API int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count);
+
+/* Queues `steps` steps with no host synchronisation. */
+NGRID_API int ngrid_sim_step(ngrid_sim *sim, uint32_t steps);
+
+/* Waits until every queued step has finished. */
+NGRID_API int ngrid_sim_finish(ngrid_sim *sim);
+
+/* Per particle, in id order: the contacts the last step's gather found
+ * (pairs with |d| < 2R). Summed, twice the contact pairs found. Zero before
+ * the first step. */
+NGRID_API int ngrid_sim_read_contact_counts(ngrid_sim *sim, uint32_t *counts, size_t count);
+
+/* Device time in milliseconds of phase NGRID_PHASE_* in the last step
+ * (profiling events). Waits for that step. STATE before the first step. */
+NGRID_API int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms);
+
+/* Computes metric NGRID_METRIC_* on the current state; may run extra device
+ * work (an exact search) but never changes the simulation state. */
+NGRID_API int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* NGRID_NGRID_H */

@@ -1,0 +1,262 @@
+/* Devices, contexts and error messages. */
+#include <ctype.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+#define MAX_PLATFORMS 16
+#define MAX_DEVICES_PER_PLATFORM 64
+
+int ngrid_version_number(void) { return NGRID_VERSION_NUMBER; }
+
+const char *ngrid_version_string(void) { return NGRID_VERSION_STRING; }
+
+const char *ngrid_status_string(int status) {
+    switch (status) {
+    case NGRID_OK: return "success";
+    case NGRID_ERR_INVALID_ARG: return "invalid argument";
+    case NGRID_ERR_OUT_OF_MEMORY: return "out of memory";
+    case NGRID_ERR_NO_DEVICE: return "no matching OpenCL device";
+    case NGRID_ERR_BUILD: return "kernel build failed";
+    case NGRID_ERR_OPENCL: return "OpenCL call failed";
+    case NGRID_ERR_UNSUPPORTED: return "unsupported by this device or build";
+    case NGRID_ERR_STATE: return "call not valid in the current state";
+    default: return "unknown status code";
+    }
+}
+
+int ngridi_fail(ngrid_context *ctx, int status, const char *fmt, ...) {
+    if (ctx) {
+        va_list args;
+        va_start(args, fmt);
+        vsnprintf(ctx->errmsg, sizeof ctx->errmsg, fmt, args);
+        va_end(args);
+    }
+    return status;
+}
+
+const char *ngridi_cl_error_name(cl_int err) {
+    switch (err) {
+#define NAME(code) \
+    case code: return #code
+        NAME(CL_DEVICE_NOT_FOUND);
+        NAME(CL_DEVICE_NOT_AVAILABLE);
+        NAME(CL_COMPILER_NOT_AVAILABLE);
+        NAME(CL_MEM_OBJECT_ALLOCATION_FAILURE);
+        NAME(CL_OUT_OF_RESOURCES);
+        NAME(CL_OUT_OF_HOST_MEMORY);
+        NAME(CL_PROFILING_INFO_NOT_AVAILABLE);
+        NAME(CL_BUILD_PROGRAM_FAILURE);
+        NAME(CL_INVALID_VALUE);
+        NAME(CL_INVALID_DEVICE);
+        NAME(CL_INVALID_CONTEXT);
+        NAME(CL_INVALID_COMMAND_QUEUE);
+        NAME(CL_INVALID_MEM_OBJECT);
+        NAME(CL_INVALID_BUILD_OPTIONS);
+        NAME(CL_INVALID_PROGRAM);
+        NAME(CL_INVALID_PROGRAM_EXECUTABLE);
+        NAME(CL_INVALID_KERNEL_NAME);
+        NAME(CL_INVALID_KERNEL);
+        NAME(CL_INVALID_ARG_INDEX);
+        NAME(CL_INVALID_ARG_VALUE);
+        NAME(CL_INVALID_ARG_SIZE);
+        NAME(CL_INVALID_KERNEL_ARGS);
+        NAME(CL_INVALID_WORK_DIMENSION);
+        NAME(CL_INVALID_WORK_GROUP_SIZE);
+        NAME(CL_INVALID_WORK_ITEM_SIZE);
+        NAME(CL_INVALID_GLOBAL_OFFSET);
+        NAME(CL_INVALID_EVENT);
+        NAME(CL_INVALID_OPERATION);
+        NAME(CL_INVALID_BUFFER_SIZE);
+        NAME(CL_INVALID_GLOBAL_WORK_SIZE);
+        NAME(CL_INVALID_PLATFORM);
+#undef NAME
+    default: return "unknown OpenCL error";
+    }
+}
+
+int ngridi_fail_cl(ngrid_context *ctx, cl_int err, const char *call) {
+    int status = NGRID_ERR_OPENCL;
+    if (err == CL_MEM_OBJECT_ALLOCATION_FAILURE || err == CL_OUT_OF_HOST_MEMORY ||
+        err == CL_OUT_OF_RESOURCES || err == CL_INVALID_BUFFER_SIZE)
+        status = NGRID_ERR_OUT_OF_MEMORY;
+    return ngridi_fail(ctx, status, "%s failed: %s (%d)", call, ngridi_cl_error_name(err), err);
+}
+
+/* Every device of every platform, in the order ngrid_device_name counts. */
+typedef struct device_list {
+    cl_platform_id platform[MAX_PLATFORMS * MAX_DEVICES_PER_PLATFORM];
+    cl_device_id device[MAX_PLATFORMS * MAX_DEVICES_PER_PLATFORM];
+    int count;
+} device_list;
+
+static void list_devices(device_list *list) {
+    cl_platform_id platforms[MAX_PLATFORMS];
+    cl_uint platform_count = 0;
+    list->count = 0;
+    if (clGetPlatformIDs(MAX_PLATFORMS, platforms, &platform_count) != CL_SUCCESS) return;
+    if (platform_count > MAX_PLATFORMS) platform_count = MAX_PLATFORMS;
+    for (cl_uint p = 0; p < platform_count; p++) {
+        cl_device_id devices[MAX_DEVICES_PER_PLATFORM];
+        cl_uint device_count = 0;
+        if (clGetDeviceIDs(platforms[p], CL_DEVICE_TYPE_ALL, MAX_DEVICES_PER_PLATFORM, devices,
+                           &device_count) != CL_SUCCESS)
+            continue;
+        if (device_count > MAX_DEVICES_PER_PLATFORM) device_count = MAX_DEVICES_PER_PLATFORM;
+        for (cl_uint d = 0; d < device_count; d++) {
+            list->platform[list->count] = platforms[p];
+            list->device[list->count] = devices[d];
+            list->count++;
+        }
+    }
+}
+
+static void describe_device(cl_platform_id platform, cl_device_id device, char *buf, size_t cap) {
+    char platform_name[256] = "?", device_name[256] = "?";
+    clGetPlatformInfo(platform, CL_PLATFORM_NAME, sizeof platform_name, platform_name, NULL);
+    clGetDeviceInfo(device, CL_DEVICE_NAME, sizeof device_name, device_name, NULL);
+    platform_name[sizeof platform_name - 1] = '\0';
+    device_name[sizeof device_name - 1] = '\0';
+    snprintf(buf, cap, "%s / %s", platform_name, device_name);
+}
+
+int ngrid_device_count(void) {
+    device_list *list = malloc(sizeof *list);
+    if (!list) return 0;
+    list_devices(list);
+    int count = list->count;
+    free(list);
+    return count;
+}
+
+int ngrid_device_name(int index, char *buf, size_t cap) {
+    if (!buf || cap == 0) return NGRID_ERR_INVALID_ARG;
+    buf[0] = '\0';
+    device_list *list = malloc(sizeof *list);
+    if (!list) return NGRID_ERR_OUT_OF_MEMORY;
+    list_devices(list);
+    int status = NGRID_ERR_INVALID_ARG;
+    if (index >= 0 && index < list->count) {
+        describe_device(list->platform[index], list->device[index], buf, cap);
+        status = NGRID_OK;
+    }
+    free(list);
+    return status;
+}
+
+static int contains_ignoring_case(const char *haystack, const char *needle) {
+    size_t n = strlen(needle);
+    for (; *haystack; haystack++) {
+        size_t i = 0;
+        while (i < n && haystack[i] &&
+               tolower((unsigned char)haystack[i]) == tolower((unsigned char)needle[i]))
+            i++;
+        if (i == n) return 1;
+    }
+    return n == 0;
+}
+
+static int parse_index(const char *spec, int *index) {
+    char *end = NULL;
+    long value = strtol(spec, &end, 10);
+    if (end == spec || *end != '\0' || value < 0 || value > 1000000) return 0;
+    *index = (int)value;
+    return 1;
+}
+
+/* Applies the selection rules of ngrid_context_create; -1 when nothing matches. */
+static int choose_device(const device_list *list, const char *spec) {
+    if (!spec || !*spec) {
+        for (int i = 0; i < list->count; i++) {
+            cl_device_type type = 0;
+            clGetDeviceInfo(list->device[i], CL_DEVICE_TYPE, sizeof type, &type, NULL);
+            if (type & CL_DEVICE_TYPE_GPU) return i;
+        }
+        return list->count > 0 ? 0 : -1;
+    }
+    int index;
+    if (parse_index(spec, &index)) return index < list->count ? index : -1;
+    for (int i = 0; i < list->count; i++) {
+        char name[512];
+        describe_device(list->platform[i], list->device[i], name, sizeof name);
+        if (contains_ignoring_case(name, spec)) return i;
+    }
+    return -1;
+}
+
+static void list_names(const device_list *list, char *buf, size_t cap) {
+    size_t used = 0;
+    buf[0] = '\0';
+    for (int i = 0; i < list->count && used + 1 < cap; i++) {
+        char name[512];
+        describe_device(list->platform[i], list->device[i], name, sizeof name);
+        int n = snprintf(buf + used, cap - used, "%s[%d] %s", i ? ", " : "", i, name);
+        if (n < 0) break;
+        used += (size_t)n;
+    }
+    if (list->count == 0) snprintf(buf, cap, "none");
+}
+
+static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id device) {
+    cl_int err;
+    ctx->platform = platform;
+    ctx->device = device;
+    describe_device(platform, device, ctx->device_name, sizeof ctx->device_name);
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_WORK_GROUP_SIZE,
+                                   sizeof ctx->max_work_group, &ctx->max_work_group, NULL));
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_LOCAL_MEM_SIZE, sizeof ctx->local_mem_bytes,
+                                   &ctx->local_mem_bytes, NULL));
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_GLOBAL_MEM_SIZE,
+                                   sizeof ctx->global_mem_bytes, &ctx->global_mem_bytes, NULL));
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_MEM_ALLOC_SIZE,
+                                   sizeof ctx->max_alloc_bytes, &ctx->max_alloc_bytes, NULL));
+    cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)platform, 0};
+    ctx->cl = clCreateContext(props, 1, &device, NULL, NULL, &err);
+    NGRIDI_CL(ctx, err);
+    ctx->queue = clCreateCommandQueue(ctx->cl, device, CL_QUEUE_PROFILING_ENABLE, &err);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+int ngrid_context_create(const char *device_spec, ngrid_context **out) {
+    if (!out) return NGRID_ERR_INVALID_ARG;
+    ngrid_context *ctx = calloc(1, sizeof *ctx);
+    *out = ctx;
+    if (!ctx) return NGRID_ERR_OUT_OF_MEMORY;
+    device_list *list = malloc(sizeof *list);
+    if (!list) return ngridi_fail(ctx, NGRID_ERR_OUT_OF_MEMORY, "out of host memory");
+    list_devices(list);
+    const char *spec = device_spec;
+    if (!spec || !*spec) spec = getenv("NGRID_DEVICE");
+    int index = choose_device(list, spec);
+    int status;
+    if (index < 0) {
+        char names[2048];
+        list_names(list, names, sizeof names);
+        status = ngridi_fail(ctx, NGRID_ERR_NO_DEVICE, "no OpenCL device matches \"%s\"; devices: %s",
+                             spec ? spec : "", names);
+    } else {
+        status = open_device(ctx, list->platform[index], list->device[index]);
+    }
+    free(list);
+    return status;
+}
+
+void ngrid_context_destroy(ngrid_context *ctx) {
+    if (!ctx) return;
+    ngridi_program_cache_release(ctx);
+    if (ctx->queue) clReleaseCommandQueue(ctx->queue);
+    if (ctx->cl) clReleaseContext(ctx->cl);
+    free(ctx);
+}
+
+const char *ngrid_context_device_name(const ngrid_context *ctx) {
+    return ctx ? ctx->device_name : "";
+}
+
+const char *ngrid_context_errmsg(const ngrid_context *ctx) {
+    return ctx ? ctx->errmsg : "no context (NULL handle)";
+}

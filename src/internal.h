@@ -1,0 +1,189 @@
+/* Internals shared by the library's source files (never installed). */
+#ifndef NGRID_INTERNAL_H
+#define NGRID_INTERNAL_H
+
+#define CL_TARGET_OPENCL_VERSION 120
+#define CL_USE_DEPRECATED_OPENCL_1_2_APIS
+#include <CL/cl.h>
+
+#include "ngrid/ngrid.h"
+
+#define NGRIDI_ERRMSG_CAP 16384
+#define NGRIDI_PROGRAM_CACHE_CAP 32
+#define NGRIDI_OPTIONS_CAP 512
+#define NGRIDI_PHASES 4 /* NGRID_PHASE_ORGANIZE..TOTAL */
+
+/* Physics parameters as every kernel receives them (mirrors cl/physics.cl).
+ * Only 4-byte members, so host and device layouts agree. */
+typedef struct ngridi_physics {
+    float time_step;
+    float radius;
+    float spring;
+    float damping;
+    float shear;
+    float attraction;
+    float boundary_damping;
+    float global_damping;
+    float gravity[4];  /* x, y, z, unused */
+    float collider[4]; /* x, y, z, radius */
+    float box_min;
+    float box_max;
+    float max_speed;
+    uint32_t particle_count;
+} ngridi_physics;
+
+/* The kernels of one program variant; created once with the program. */
+typedef struct ngridi_kernels {
+    cl_kernel place;          /* id-order staging -> lattice records */
+    cl_kernel extract;        /* lattice records -> id-order staging */
+    cl_kernel sort_lines;     /* bitonic sort of whole lattice lines in local memory */
+    cl_kernel sort_step;      /* one global bitonic compare-exchange stage */
+    cl_kernel gather;         /* extended Moore gather + collide */
+    cl_kernel integrate;      /* external forces, integrator, walls */
+} ngridi_kernels;
+
+typedef struct ngridi_program {
+    char options[NGRIDI_OPTIONS_CAP];
+    cl_program program;
+    ngridi_kernels kernels;
+} ngridi_program;
+
+struct ngrid_context {
+    cl_platform_id platform;
+    cl_device_id device;
+    cl_context cl;
+    cl_command_queue queue;
+    size_t max_work_group;
+    cl_ulong local_mem_bytes;
+    cl_ulong global_mem_bytes;
+    cl_ulong max_alloc_bytes;
+    char device_name[512];
+    char errmsg[NGRIDI_ERRMSG_CAP];
+    ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
+    int program_count;
+};
+
+/* Integer parameters, by index NGRID_PARAM_x - 100. */
+enum { NGRIDI_IPARAMS = 7 };
+/* Float parameters, by index NGRID_PARAM_x - 200. */
+enum { NGRIDI_FPARAMS = 18 };
+
+struct ngrid_sim {
+    ngrid_context *ctx;
+    uint32_t particle_count;
+    uint32_t dims;
+    int64_t iparam[NGRIDI_IPARAMS];
+    double fparam[NGRIDI_FPARAMS];
+
+    uint32_t lattice[3]; /* cells per axis, powers of two; z is 1 in 2D */
+    uint32_t cells;      /* lattice[0] * lattice[1] * lattice[2] */
+
+    cl_mem pos[2], vel[2]; /* lattice records, double-buffered for the sort */
+    int cur;               /* which of pos/vel holds the state */
+    cl_mem force;          /* contact impulse per lattice cell, from the gather */
+    cl_mem counts;         /* contacts per particle, id order */
+    cl_mem staging_pos;    /* count*dims floats in id order, for read/write */
+    cl_mem staging_vel;
+    uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
+
+    const ngridi_kernels *kernels; /* the current variant's, owned by the context */
+    uint64_t steps_done;
+    int recording;                           /* keep events for this step */
+    cl_event first_event[NGRIDI_PHASES + 1]; /* per phase, of the last step */
+    cl_event last_event[NGRIDI_PHASES + 1];
+};
+
+/* ---- errors (context.c) ---- */
+
+/* Formats a message into ctx->errmsg and returns status. ctx may be NULL. */
+int ngridi_fail(ngrid_context *ctx, int status, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 3, 4)))
+#endif
+    ;
+/* Records a failed OpenCL call and maps its code to an NGRID status. */
+int ngridi_fail_cl(ngrid_context *ctx, cl_int err, const char *call);
+const char *ngridi_cl_error_name(cl_int err);
+
+/* Checks an OpenCL call; returns from the caller with the mapped status. */
+#define NGRIDI_CL(ctx, call)                                                                  \
+    do {                                                                                      \
+        cl_int ngridi_err_ = (call);                                                          \
+        if (ngridi_err_ != CL_SUCCESS) return ngridi_fail_cl((ctx), ngridi_err_, #call);      \
+    } while (0)
+
+/* Returns from the caller with status and a message when cond holds. */
+#define NGRIDI_FAIL_IF(ctx, cond, status, ...)                                                \
+    do {                                                                                      \
+        if (cond) return ngridi_fail((ctx), (status), __VA_ARGS__);                           \
+    } while (0)
+
+/* ---- parameters (params.c) ---- */
+
+/* Checks kind, bounds and support of a parameter value; INVALID_ARG or
+ * UNSUPPORTED with a message, NGRID_OK when it may be set. */
+int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value);
+/* Fills iparam/fparam with the defaults for dims. */
+void ngridi_param_defaults(uint32_t dims, int64_t *iparam, double *fparam);
+const char *ngridi_param_name(int param);
+/* 1 for an integer parameter, 0 for a float one, -1 for an unknown one. */
+int ngridi_param_kind(int param);
+
+/* ---- programs (program.c) ---- */
+
+/* The program variant for these build options, built on first use. */
+int ngridi_program_get(ngrid_context *ctx, const char *options, const ngridi_kernels **out);
+void ngridi_program_cache_release(ngrid_context *ctx);
+
+/* ---- simulation internals (sim.c) ---- */
+
+void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out);
+/* Enqueues a 1D kernel over `items` work-items (rounded up to `local`; 0 lets
+ * the runtime choose) and files its event under `phase` (0: none) when the
+ * step is being recorded. */
+int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase);
+/* Rebuilds the lattice from the id-order staging buffer and sorts it fully. */
+int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
+
+/* ---- neighborhood grid (ngrid_method.c) ---- */
+
+/* Lattice shape for n particles: powers of two, product the smallest power of
+ * two >= n, split as evenly as possible with x getting the surplus. */
+void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
+/* Sorts every lattice axis completely (bitonic), filing events under phase. */
+int ngridi_ng_full_sort(ngrid_sim *sim, int phase);
+/* Gathers and collides into sim->force and sim->counts. */
+int ngridi_ng_gather(ngrid_sim *sim);
+/* Build options of the sim's current kernel variant. */
+void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap);
+
+/* ---- scenes (scenes.c) ---- */
+
+/* Fills pos (n*dims floats, id order) with scene `scene`; velocities zero. */
+int ngridi_scene_generate(int scene, uint64_t seed, uint32_t n, uint32_t dims,
+                          const ngridi_physics *phys, float *pos);
+uint64_t ngridi_splitmix64(uint64_t *state);
+/* Uniform double in [0, 1) from the generator. */
+double ngridi_random_unit(uint64_t *state);
+
+/* ---- CPU double-precision reference (reference.c) ---- */
+
+/* One step of the physics of cl/physics.cl (EULER integrator, sphere shape)
+ * in double precision. Particle i is tested against the candidates
+ * cand[cand_start[i] .. cand_start[i+1]-1] (ids). pos/vel are n*dims, id
+ * order, updated in place; counts (may be NULL) receives contacts per id.
+ * Returns NGRID_OK or NGRID_ERR_OUT_OF_MEMORY. */
+int ngridi_reference_step(const ngridi_physics *phys, uint32_t dims, uint32_t n, double *pos,
+                          double *vel, const uint32_t *cand_start, const uint32_t *cand,
+                          uint32_t *counts);
+
+/* ---- test hooks (sim.c): internal, for the test suites ---- */
+
+/* Copies the raw lattice: cells float4 positions (w holds the id's bits;
+ * ids >= particle_count are sentinels) and float4 velocities (vel may be NULL). */
+int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cells);
+/* Overrides the local-memory line capacity of the sort (0 = device limit), so
+ * tests can drive the global-memory fallback on small lattices. */
+void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
+
+#endif /* NGRID_INTERNAL_H */

@@ -1,0 +1,121 @@
+/* The neighborhood grid: lattice shape, the full per-axis sort, the gather. */
+#include <stdio.h>
+
+#include "internal.h"
+
+void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]) {
+    uint32_t e = 0;
+    while ((1u << e) < n) e++;
+    if (dims == 2) {
+        shape[0] = 1u << ((e + 1) / 2);
+        shape[1] = 1u << (e / 2);
+        shape[2] = 1;
+    } else {
+        shape[0] = 1u << ((e + 2) / 3);
+        shape[1] = 1u << ((e + 1) / 3);
+        shape[2] = 1u << (e / 3);
+    }
+}
+
+void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
+    /* SPECIALIZE=0 keeps the window radius a run-time argument. */
+    if (iparam[NGRID_PARAM_SPECIALIZE - 100])
+        snprintf(buf, cap, "-DNG_DIMS=%u -DNG_RADIUS=%d", sim->dims,
+                 (int)iparam[NGRID_PARAM_NG_RADIUS - 100]);
+    else
+        snprintf(buf, cap, "-DNG_DIMS=%u", sim->dims);
+}
+
+static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
+    size_t limit = 0;
+    if (clGetKernelWorkGroupInfo(kernel, ctx->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
+                                 &limit, NULL) != CL_SUCCESS || limit == 0)
+        limit = 1;
+    return limit;
+}
+
+/* Longest line the local-memory kernel can sort: 12 bytes per cell. */
+static uint32_t local_line_capacity(const ngrid_sim *sim) {
+    cl_ulong cap = sim->ctx->local_mem_bytes / 12;
+    if (sim->sort_line_cap && sim->sort_line_cap < cap) cap = sim->sort_line_cap;
+    return cap > 0x40000000u ? 0x40000000u : (uint32_t)cap;
+}
+
+static int sort_axis_local(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t stride, int phase) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->sort_lines;
+    size_t local = len / 2, limit = kernel_work_group_limit(ctx, k);
+    while (local > limit) local >>= 1;
+    cl_uint a = axis, l = len, s = stride;
+    int in = sim->cur, out = 1 - sim->cur;
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[in]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[in]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[out]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[out]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof a, &a));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof l, &l));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof s, &s));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 7, len * sizeof(cl_float), NULL));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 8, len * sizeof(cl_uint), NULL));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 9, len * sizeof(cl_uint), NULL));
+    size_t lines = sim->cells / len;
+    int status = ngridi_enqueue(sim, k, lines * local, local, phase);
+    if (status == NGRID_OK) sim->cur = out;
+    return status;
+}
+
+/* Lines longer than local memory holds: every bitonic stage in global memory. */
+static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t stride,
+                            int phase) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->sort_step;
+    cl_uint a = axis, l = len, s = stride, pairs = sim->cells / 2;
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof a, &a));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof l, &l));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof s, &s));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 7, sizeof pairs, &pairs));
+    for (cl_uint stage = 2; stage <= len; stage <<= 1) {
+        for (cl_uint j = stage >> 1; j > 0; j >>= 1) {
+            NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof stage, &stage));
+            NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof j, &j));
+            int status = ngridi_enqueue(sim, k, pairs, 0, phase);
+            if (status != NGRID_OK) return status;
+        }
+    }
+    return NGRID_OK;
+}
+
+int ngridi_ng_full_sort(ngrid_sim *sim, int phase) {
+    uint32_t stride = 1, capacity = local_line_capacity(sim);
+    for (uint32_t axis = 0; axis < sim->dims; axis++) {
+        uint32_t len = sim->lattice[axis];
+        int status = NGRID_OK;
+        if (len >= 2)
+            status = len <= capacity ? sort_axis_local(sim, axis, len, stride, phase)
+                                     : sort_axis_global(sim, axis, len, stride, phase);
+        if (status != NGRID_OK) return status;
+        stride *= len;
+    }
+    return NGRID_OK;
+}
+
+int ngridi_ng_gather(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->gather;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2];
+    cl_int radius = (cl_int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->force));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->counts));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof lx, &lx));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof ly, &ly));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof lz, &lz));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 7, sizeof radius, &radius));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 8, sizeof phys, &phys));
+    return ngridi_enqueue(sim, k, sim->cells, 0, NGRID_PHASE_GATHER);
+}

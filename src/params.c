@@ -1,0 +1,106 @@
+/* The parameter table: kinds, bounds, defaults, and what this build supports. */
+#include <math.h>
+#include <stddef.h>
+
+#include "internal.h"
+
+typedef struct param_info {
+    int param;
+    const char *name;
+    int is_int;
+    double lo, hi;
+    double default_3d, default_2d;
+} param_info;
+
+static const param_info PARAMS[] = {
+    {NGRID_PARAM_METHOD, "METHOD", 1, 1, 3, NGRID_METHOD_NEIGHBORHOOD_GRID,
+     NGRID_METHOD_NEIGHBORHOOD_GRID},
+    {NGRID_PARAM_NG_RADIUS, "NG_RADIUS", 1, 1, 8, 2, 2},
+    {NGRID_PARAM_SORT, "SORT", 1, 1, 2, NGRID_SORT_FULL, NGRID_SORT_FULL},
+    {NGRID_PARAM_SORT_PASSES, "SORT_PASSES", 1, 1, 64, 1, 1},
+    {NGRID_PARAM_INTEGRATOR, "INTEGRATOR", 1, 1, 3, NGRID_INTEGRATOR_EULER,
+     NGRID_INTEGRATOR_EULER},
+    {NGRID_PARAM_SHAPE, "SHAPE", 1, 1, 2, NGRID_SHAPE_SPHERE, NGRID_SHAPE_SPHERE},
+    {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 0, 1, 1, 1},
+    {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 1e-6, 10, 0.5, 0.5},
+    {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1e-6, 1, 1.0 / 64, 1.0 / 512},
+    {NGRID_PARAM_SPRING, "SPRING", 0, 0, 100, 0.5, 0.5},
+    {NGRID_PARAM_DAMPING, "DAMPING", 0, 0, 10, 0.02, 0.02},
+    {NGRID_PARAM_SHEAR, "SHEAR", 0, 0, 10, 0.1, 0.1},
+    {NGRID_PARAM_ATTRACTION, "ATTRACTION", 0, -10, 10, 0, 0},
+    {NGRID_PARAM_BOUNDARY_DAMPING, "BOUNDARY_DAMPING", 0, -1, 0, -0.5, -0.5},
+    {NGRID_PARAM_GLOBAL_DAMPING, "GLOBAL_DAMPING", 0, 0, 1, 1, 1},
+    {NGRID_PARAM_GRAVITY_X, "GRAVITY_X", 0, -100, 100, 0, 0},
+    {NGRID_PARAM_GRAVITY_Y, "GRAVITY_Y", 0, -100, 100, -0.0003, -0.0003},
+    {NGRID_PARAM_GRAVITY_Z, "GRAVITY_Z", 0, -100, 100, 0, 0},
+    {NGRID_PARAM_BOX_MIN, "BOX_MIN", 0, -1e4, 1e4, -1, -1},
+    {NGRID_PARAM_BOX_MAX, "BOX_MAX", 0, -1e4, 1e4, 1, 1},
+    {NGRID_PARAM_COLLIDER_X, "COLLIDER_X", 0, -1e4, 1e4, -1.2, -1.2},
+    {NGRID_PARAM_COLLIDER_Y, "COLLIDER_Y", 0, -1e4, 1e4, -0.8, -0.8},
+    {NGRID_PARAM_COLLIDER_Z, "COLLIDER_Z", 0, -1e4, 1e4, 0.8, 0.8},
+    {NGRID_PARAM_COLLIDER_RADIUS, "COLLIDER_RADIUS", 0, 0, 1e4, 0.2, 0.2},
+    {NGRID_PARAM_MAX_SPEED, "MAX_SPEED", 0, 0, 1e6, 0, 0},
+};
+
+static const param_info *find_param(int param) {
+    for (size_t i = 0; i < sizeof PARAMS / sizeof PARAMS[0]; i++)
+        if (PARAMS[i].param == param) return &PARAMS[i];
+    return NULL;
+}
+
+int ngridi_param_kind(int param) {
+    const param_info *info = find_param(param);
+    return info ? info->is_int : -1;
+}
+
+const char *ngridi_param_name(int param) {
+    const param_info *info = find_param(param);
+    return info ? info->name : "unknown";
+}
+
+int ngrid_param_bounds(int param, double *lo, double *hi) {
+    const param_info *info = find_param(param);
+    if (!info || !lo || !hi) return NGRID_ERR_INVALID_ARG;
+    *lo = info->lo;
+    *hi = info->hi;
+    return NGRID_OK;
+}
+
+void ngridi_param_defaults(uint32_t dims, int64_t *iparam, double *fparam) {
+    for (size_t i = 0; i < sizeof PARAMS / sizeof PARAMS[0]; i++) {
+        const param_info *info = &PARAMS[i];
+        double value = dims == 2 ? info->default_2d : info->default_3d;
+        if (info->is_int)
+            iparam[info->param - 100] = (int64_t)value;
+        else
+            fparam[info->param - 200] = value;
+    }
+}
+
+/* Values whose feature this build does not have yet: the reason, or NULL. */
+static const char *unsupported_reason(int param, double value) {
+    if (param == NGRID_PARAM_METHOD && value != NGRID_METHOD_NEIGHBORHOOD_GRID)
+        return "only the neighborhood grid method is built so far";
+    if (param == NGRID_PARAM_SORT && value == NGRID_SORT_INCREMENTAL)
+        return "the incremental sort is not built yet";
+    if (param == NGRID_PARAM_INTEGRATOR && value != NGRID_INTEGRATOR_EULER)
+        return "only the EULER integrator is built so far";
+    if (param == NGRID_PARAM_SHAPE && value == NGRID_SHAPE_BOX)
+        return "the box shape is not built yet";
+    return NULL;
+}
+
+int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) {
+    const param_info *info = find_param(param);
+    NGRIDI_FAIL_IF(ctx, !info, NGRID_ERR_INVALID_ARG, "unknown parameter %d", param);
+    NGRIDI_FAIL_IF(ctx, info->is_int != is_int, NGRID_ERR_INVALID_ARG,
+                   "parameter %s is %s: use ngrid_sim_%s_param_%s", info->name,
+                   info->is_int ? "an integer" : "a float", "set/get", info->is_int ? "i" : "f");
+    NGRIDI_FAIL_IF(ctx, isnan(value) || value < info->lo || value > info->hi,
+                   NGRID_ERR_INVALID_ARG, "parameter %s = %g is outside [%g, %g]", info->name,
+                   value, info->lo, info->hi);
+    const char *reason = unsupported_reason(param, value);
+    NGRIDI_FAIL_IF(ctx, reason, NGRID_ERR_UNSUPPORTED, "parameter %s = %g: %s", info->name,
+                   value, reason);
+    return NGRID_OK;
+}

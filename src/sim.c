@@ -1,0 +1,411 @@
+/* ngrid_sim: parameters, buffers, state in and out, and the step pipeline. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+#define NGRID_SIM_CHECK(sim)                                                                  \
+    do {                                                                                      \
+        if (!(sim)) return NGRID_ERR_INVALID_ARG;                                             \
+    } while (0)
+
+void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
+    const double *f = sim->fparam;
+#define F(name) ((float)f[NGRID_PARAM_##name - 200])
+    memset(out, 0, sizeof *out);
+    out->time_step = F(TIME_STEP);
+    out->radius = F(PARTICLE_RADIUS);
+    out->spring = F(SPRING);
+    out->damping = F(DAMPING);
+    out->shear = F(SHEAR);
+    out->attraction = F(ATTRACTION);
+    out->boundary_damping = F(BOUNDARY_DAMPING);
+    out->global_damping = F(GLOBAL_DAMPING);
+    out->gravity[0] = F(GRAVITY_X);
+    out->gravity[1] = F(GRAVITY_Y);
+    out->gravity[2] = sim->dims == 3 ? F(GRAVITY_Z) : 0.0f;
+    out->collider[0] = F(COLLIDER_X);
+    out->collider[1] = F(COLLIDER_Y);
+    out->collider[2] = sim->dims == 3 ? F(COLLIDER_Z) : 0.0f;
+    out->collider[3] = F(COLLIDER_RADIUS);
+    out->box_min = F(BOX_MIN);
+    out->box_max = F(BOX_MAX);
+    out->max_speed = F(MAX_SPEED);
+    out->particle_count = sim->particle_count;
+#undef F
+}
+
+static void release_events(ngrid_sim *sim) {
+    for (int p = 0; p <= NGRIDI_PHASES; p++) {
+        if (sim->first_event[p]) clReleaseEvent(sim->first_event[p]);
+        if (sim->last_event[p]) clReleaseEvent(sim->last_event[p]);
+        sim->first_event[p] = sim->last_event[p] = NULL;
+    }
+}
+
+int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase) {
+    ngrid_context *ctx = sim->ctx;
+    size_t global = local ? (items + local - 1) / local * local : items;
+    int record = sim->recording && phase > 0;
+    cl_event event = NULL;
+    NGRIDI_CL(ctx, clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global,
+                                          local ? &local : NULL, 0, NULL,
+                                          record ? &event : NULL));
+    if (record) {
+        if (!sim->first_event[phase]) {
+            sim->first_event[phase] = event;
+            clRetainEvent(event);
+        } else {
+            clReleaseEvent(sim->last_event[phase]);
+        }
+        sim->last_event[phase] = event;
+    }
+    return NGRID_OK;
+}
+
+static int create_buffer(ngrid_context *ctx, size_t bytes, cl_mem *out) {
+    cl_int err;
+    NGRIDI_FAIL_IF(ctx, bytes > ctx->max_alloc_bytes, NGRID_ERR_OUT_OF_MEMORY,
+                   "a buffer of %zu bytes exceeds the device's largest allocation (%llu bytes)",
+                   bytes, (unsigned long long)ctx->max_alloc_bytes);
+    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+static void release_buffers(ngrid_sim *sim) {
+    cl_mem *all[] = {&sim->pos[0], &sim->pos[1],   &sim->vel[0],         &sim->vel[1],
+                     &sim->force,  &sim->counts,   &sim->staging_pos,    &sim->staging_vel};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+        if (*all[i]) clReleaseMemObject(*all[i]);
+        *all[i] = NULL;
+    }
+}
+
+static int create_buffers(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    size_t records = (size_t)sim->cells * 4 * sizeof(float);
+    size_t staged = (size_t)sim->particle_count * sim->dims * sizeof(float);
+    size_t total = 5 * records + 2 * staged + (size_t)sim->particle_count * sizeof(cl_uint);
+    NGRIDI_FAIL_IF(ctx, total > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
+                   "%u particles need %zu bytes of device memory; the device has %llu",
+                   sim->particle_count, total, (unsigned long long)ctx->global_mem_bytes);
+    int status = NGRID_OK;
+    cl_mem *record_buffers[] = {&sim->pos[0], &sim->pos[1], &sim->vel[0], &sim->vel[1],
+                                &sim->force};
+    for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
+        status = create_buffer(ctx, records, record_buffers[i]);
+    if (status == NGRID_OK)
+        status = create_buffer(ctx, (size_t)sim->particle_count * sizeof(cl_uint), &sim->counts);
+    if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_pos);
+    if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_vel);
+    if (status == NGRID_OK) {
+        cl_uint zero = 0;
+        NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->counts, &zero, sizeof zero, 0,
+                                           (size_t)sim->particle_count * sizeof(cl_uint), 0,
+                                           NULL, NULL));
+    }
+    return status;
+}
+
+/* Resolves the kernel variant the parameters iparam call for. */
+static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const ngridi_kernels **out) {
+    char options[NGRIDI_OPTIONS_CAP];
+    ngridi_ng_build_options(sim, iparam, options, sizeof options);
+    return ngridi_program_get(sim->ctx, options, out);
+}
+
+int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims, ngrid_sim **out) {
+    if (!out) return ngridi_fail(ctx, NGRID_ERR_INVALID_ARG, "ngrid_sim_create: out is NULL");
+    *out = NULL;
+    if (!ctx) return NGRID_ERR_INVALID_ARG;
+    NGRIDI_FAIL_IF(ctx, !ctx->queue, NGRID_ERR_STATE,
+                   "ngrid_sim_create: the context has no device (its creation failed)");
+    NGRIDI_FAIL_IF(ctx, particle_count < 1 || particle_count > NGRID_MAX_PARTICLES,
+                   NGRID_ERR_INVALID_ARG, "particle_count %u is outside [1, %u]", particle_count,
+                   NGRID_MAX_PARTICLES);
+    NGRIDI_FAIL_IF(ctx, dims != 2 && dims != 3, NGRID_ERR_INVALID_ARG,
+                   "dims must be 2 or 3, not %u", dims);
+    ngrid_sim *sim = calloc(1, sizeof *sim);
+    NGRIDI_FAIL_IF(ctx, !sim, NGRID_ERR_OUT_OF_MEMORY, "out of host memory");
+    sim->ctx = ctx;
+    sim->particle_count = particle_count;
+    sim->dims = dims;
+    ngridi_param_defaults(dims, sim->iparam, sim->fparam);
+    ngridi_lattice_shape(particle_count, dims, sim->lattice);
+    sim->cells = sim->lattice[0] * sim->lattice[1] * sim->lattice[2];
+    int status = create_buffers(sim);
+    if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, &sim->kernels);
+    if (status == NGRID_OK) status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 0);
+    if (status != NGRID_OK) {
+        ngrid_sim_destroy(sim);
+        return status;
+    }
+    *out = sim;
+    return NGRID_OK;
+}
+
+void ngrid_sim_destroy(ngrid_sim *sim) {
+    if (!sim) return;
+    if (sim->ctx->queue) clFinish(sim->ctx->queue);
+    release_events(sim);
+    release_buffers(sim);
+    free(sim);
+}
+
+static int check_box_and_radius(ngrid_sim *sim, int param, double value) {
+    double lo = sim->fparam[NGRID_PARAM_BOX_MIN - 200], hi = sim->fparam[NGRID_PARAM_BOX_MAX - 200];
+    double radius = sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+    if (param == NGRID_PARAM_BOX_MIN) lo = value;
+    if (param == NGRID_PARAM_BOX_MAX) hi = value;
+    if (param == NGRID_PARAM_PARTICLE_RADIUS) radius = value;
+    NGRIDI_FAIL_IF(sim->ctx, !(hi - lo > 2.0 * radius), NGRID_ERR_INVALID_ARG,
+                   "%s = %g: the box [%g, %g] must be wider than a particle (2R = %g)",
+                   ngridi_param_name(param), value, lo, hi, 2.0 * radius);
+    return NGRID_OK;
+}
+
+int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
+    NGRID_SIM_CHECK(sim);
+    int status = ngridi_param_check(sim->ctx, param, 1, (double)value);
+    if (status != NGRID_OK) return status;
+    int64_t next[NGRIDI_IPARAMS];
+    memcpy(next, sim->iparam, sizeof next);
+    next[param - 100] = value;
+    const ngridi_kernels *kernels;
+    status = select_kernels(sim, next, &kernels);
+    if (status != NGRID_OK) return status;
+    memcpy(sim->iparam, next, sizeof next);
+    sim->kernels = kernels;
+    return NGRID_OK;
+}
+
+int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value) {
+    NGRID_SIM_CHECK(sim);
+    int status = ngridi_param_check(sim->ctx, param, 0, value);
+    if (status == NGRID_OK && (param == NGRID_PARAM_BOX_MIN || param == NGRID_PARAM_BOX_MAX ||
+                               param == NGRID_PARAM_PARTICLE_RADIUS))
+        status = check_box_and_radius(sim, param, value);
+    if (status != NGRID_OK) return status;
+    sim->fparam[param - 200] = value;
+    return NGRID_OK;
+}
+
+int ngrid_sim_get_param_i(const ngrid_sim *sim, int param, int64_t *value) {
+    NGRID_SIM_CHECK(sim);
+    NGRIDI_FAIL_IF(sim->ctx, !value, NGRID_ERR_INVALID_ARG, "get_param_i: value is NULL");
+    NGRIDI_FAIL_IF(sim->ctx, ngridi_param_kind(param) != 1, NGRID_ERR_INVALID_ARG,
+                   "%d is not an integer parameter", param);
+    *value = sim->iparam[param - 100];
+    return NGRID_OK;
+}
+
+int ngrid_sim_get_param_f(const ngrid_sim *sim, int param, double *value) {
+    NGRID_SIM_CHECK(sim);
+    NGRIDI_FAIL_IF(sim->ctx, !value, NGRID_ERR_INVALID_ARG, "get_param_f: value is NULL");
+    NGRIDI_FAIL_IF(sim->ctx, ngridi_param_kind(param) != 0, NGRID_ERR_INVALID_ARG,
+                   "%d is not a float parameter", param);
+    *value = sim->fparam[param - 200];
+    return NGRID_OK;
+}
+
+/* ---- state in and out ---- */
+
+static int all_finite(const float *values, size_t count) {
+    for (size_t i = 0; i < count; i++)
+        if (!isfinite(values[i])) return 0;
+    return 1;
+}
+
+int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->place;
+    cl_uint cells = sim->cells, count = sim->particle_count, vel_flag = (cl_uint)has_vel;
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->staging_pos));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->staging_vel));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof count, &count));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof vel_flag, &vel_flag));
+    int status = ngridi_enqueue(sim, k, cells, 0, 0);
+    if (status == NGRID_OK) status = ngridi_ng_full_sort(sim, 0);
+    return status;
+}
+
+/* Uploads id-order arrays (already validated) and rebuilds the lattice. */
+static int upload_state(ngrid_sim *sim, const float *pos, const float *vel) {
+    ngrid_context *ctx = sim->ctx;
+    size_t bytes = (size_t)sim->particle_count * sim->dims * sizeof(float);
+    NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_pos, CL_TRUE, 0, bytes, pos, 0,
+                                        NULL, NULL));
+    if (vel)
+        NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel,
+                                            0, NULL, NULL));
+    return ngridi_sim_place_staged(sim, vel != NULL);
+}
+
+int ngrid_sim_write_state(ngrid_sim *sim, const float *pos, const float *vel, size_t count) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !pos, NGRID_ERR_INVALID_ARG, "write_state: pos is NULL");
+    NGRIDI_FAIL_IF(ctx, count != sim->particle_count, NGRID_ERR_INVALID_ARG,
+                   "write_state: count %zu differs from the particle count %u", count,
+                   sim->particle_count);
+    size_t values = count * sim->dims;
+    NGRIDI_FAIL_IF(ctx, !all_finite(pos, values), NGRID_ERR_INVALID_ARG,
+                   "write_state: pos holds NaN or Inf; state unchanged");
+    NGRIDI_FAIL_IF(ctx, vel && !all_finite(vel, values), NGRID_ERR_INVALID_ARG,
+                   "write_state: vel holds NaN or Inf; state unchanged");
+    return upload_state(sim, pos, vel);
+}
+
+int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !pos, NGRID_ERR_INVALID_ARG, "read_state: pos is NULL");
+    NGRIDI_FAIL_IF(ctx, count != sim->particle_count, NGRID_ERR_INVALID_ARG,
+                   "read_state: count %zu differs from the particle count %u", count,
+                   sim->particle_count);
+    cl_kernel k = sim->kernels->extract;
+    cl_uint cells = sim->cells, n = sim->particle_count;
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->staging_pos));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->staging_vel));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof n, &n));
+    int status = ngridi_enqueue(sim, k, cells, 0, 0);
+    if (status != NGRID_OK) return status;
+    size_t bytes = (size_t)n * sim->dims * sizeof(float);
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->staging_pos, CL_TRUE, 0, bytes, pos, 0,
+                                       NULL, NULL));
+    if (vel)
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel,
+                                           0, NULL, NULL));
+    return NGRID_OK;
+}
+
+int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    size_t values = (size_t)sim->particle_count * sim->dims;
+    float *pos = malloc(values * sizeof *pos);
+    NGRIDI_FAIL_IF(ctx, !pos, NGRID_ERR_OUT_OF_MEMORY, "load_scene: out of host memory");
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    int status = ngridi_scene_generate(scene, seed, sim->particle_count, sim->dims, &phys, pos);
+    if (status == NGRID_ERR_INVALID_ARG)
+        ngridi_fail(ctx, status, "load_scene: unknown scene %d", scene);
+    else if (status == NGRID_ERR_UNSUPPORTED)
+        ngridi_fail(ctx, status, "load_scene: scene %d is not built yet", scene);
+    if (status == NGRID_OK) status = upload_state(sim, pos, NULL);
+    free(pos);
+    return status;
+}
+
+/* ---- stepping ---- */
+
+static int integrate(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->integrate;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint cells = sim->cells;
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->force));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof cells, &cells));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof phys, &phys));
+    return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+}
+
+int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
+    NGRID_SIM_CHECK(sim);
+    for (uint32_t s = 0; s < steps; s++) {
+        sim->recording = s + 1 == steps;
+        if (sim->recording) release_events(sim);
+        int status = ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
+        if (status == NGRID_OK) status = ngridi_ng_gather(sim);
+        if (status == NGRID_OK) status = integrate(sim);
+        sim->recording = 0;
+        if (status != NGRID_OK) return status;
+        sim->steps_done++;
+    }
+    NGRIDI_CL(sim->ctx, clFlush(sim->ctx->queue));
+    return NGRID_OK;
+}
+
+int ngrid_sim_finish(ngrid_sim *sim) {
+    NGRID_SIM_CHECK(sim);
+    NGRIDI_CL(sim->ctx, clFinish(sim->ctx->queue));
+    return NGRID_OK;
+}
+
+int ngrid_sim_read_contact_counts(ngrid_sim *sim, uint32_t *counts, size_t count) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !counts, NGRID_ERR_INVALID_ARG, "read_contact_counts: counts is NULL");
+    NGRIDI_FAIL_IF(ctx, count != sim->particle_count, NGRID_ERR_INVALID_ARG,
+                   "read_contact_counts: count %zu differs from the particle count %u", count,
+                   sim->particle_count);
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->counts, CL_TRUE, 0,
+                                       count * sizeof(uint32_t), counts, 0, NULL, NULL));
+    return NGRID_OK;
+}
+
+/* Device time from the start of a phase's first kernel to the end of its last. */
+static int phase_span_ms(ngrid_sim *sim, int phase, double *ms) {
+    *ms = 0.0;
+    if (!sim->first_event[phase]) return NGRID_OK;
+    ngrid_context *ctx = sim->ctx;
+    cl_ulong start = 0, end = 0;
+    NGRIDI_CL(ctx, clWaitForEvents(1, &sim->last_event[phase]));
+    NGRIDI_CL(ctx, clGetEventProfilingInfo(sim->first_event[phase], CL_PROFILING_COMMAND_START,
+                                           sizeof start, &start, NULL));
+    NGRIDI_CL(ctx, clGetEventProfilingInfo(sim->last_event[phase], CL_PROFILING_COMMAND_END,
+                                           sizeof end, &end, NULL));
+    *ms = end > start ? (double)(end - start) * 1e-6 : 0.0;
+    return NGRID_OK;
+}
+
+int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !ms, NGRID_ERR_INVALID_ARG, "phase_ms: ms is NULL");
+    NGRIDI_FAIL_IF(ctx, phase < NGRID_PHASE_ORGANIZE || phase > NGRID_PHASE_TOTAL,
+                   NGRID_ERR_INVALID_ARG, "phase_ms: unknown phase %d", phase);
+    NGRIDI_FAIL_IF(ctx, sim->steps_done == 0, NGRID_ERR_STATE,
+                   "phase_ms: no step has run yet");
+    if (phase != NGRID_PHASE_TOTAL) return phase_span_ms(sim, phase, ms);
+    double total = 0.0;
+    for (int p = NGRID_PHASE_ORGANIZE; p < NGRID_PHASE_TOTAL; p++) {
+        double part;
+        int status = phase_span_ms(sim, p, &part);
+        if (status != NGRID_OK) return status;
+        total += part;
+    }
+    *ms = total;
+    return NGRID_OK;
+}
+
+/* ---- test hooks ---- */
+
+int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cells) {
+    NGRID_SIM_CHECK(sim);
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !pos4 || cells != sim->cells, NGRID_ERR_INVALID_ARG,
+                   "read_lattice: need %u cells", sim->cells);
+    size_t bytes = cells * 4 * sizeof(float);
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0, bytes, pos4,
+                                       0, NULL, NULL));
+    if (vel4)
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0, bytes,
+                                           vel4, 0, NULL, NULL));
+    return NGRID_OK;
+}
+
+void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap) {
+    if (sim) sim->sort_line_cap = cap;
+}
