@@ -24,7 +24,7 @@ find_package(OpenCL REQUIRED)
 find_library(MATH_LIBRARY m)
 
 # Embed every cl/*.cl as a byte array in the build tree (never committed).
-set(NGRID_CL_SOURCES cl/physics.cl cl/ngrid_sort.cl cl/ngrid_gather.cl)
+set(NGRID_CL_SOURCES cl/physics.cl cl/ngrid_sort.cl cl/ngrid_gather.cl cl/hash.cl cl/metrics.cl)
 set(NGRID_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.c)
 set(NGRID_CL_ABS "")
 foreach(f ${NGRID_CL_SOURCES})
@@ -40,7 +40,8 @@ add_custom_command(
 
 set(NGRID_LIB_SOURCES
     src/context.c src/program.c src/sim.c src/params.c src/ngrid_method.c
-    src/scenes.c src/reference.c src/metrics.c ${NGRID_EMBEDDED_C})
+    src/hash_method.c src/brute_method.c src/metrics.c
+    src/scenes.c src/reference.c ${NGRID_EMBEDDED_C})
 
 # One set of objects: the public library, and a static copy with the internal
 # symbols visible for the white-box tests.

@@ -7,26 +7,27 @@ inline uint line_base(uint line, uint line_len, uint stride) {
     return (line % stride) + (line / stride) * stride * line_len;
 }
 
-inline float axis_key(float4 p, uint axis) { return axis == 0 ? p.x : (axis == 1 ? p.y : p.z); }
-
-/* (key_a, id_a) > (key_b, id_b): ties break by id, so the order is total. */
-inline int key_greater(float key_a, uint id_a, float key_b, uint id_b) {
-    return key_a > key_b || (key_a == key_b && id_a > id_b);
+/* (coordinate, id) as one integer whose unsigned order is the lexicographic
+ * order: the float's bits made monotonic (with -0 as +0), then the id. */
+inline ulong sort_key(float4 p, uint axis) {
+    float f = (axis == 0 ? p.x : (axis == 1 ? p.y : p.z)) + 0.0f;
+    uint u = as_uint(f);
+    u ^= (u >> 31) ? 0xFFFFFFFFu : 0x80000000u;
+    return ((ulong)u << 32) | record_id(p);
 }
 
 /* One work-group sorts one whole line with bitonic sort in local memory,
- * moving only (key, id, slot) triples there; the records move once, from
- * the input buffers to the output buffers. */
+ * one work-item per compare-exchange (lines of up to twice the work-group
+ * limit loop). Only (key, slot) pairs move there; the records move once,
+ * from the input buffers to the output buffers. */
 __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const float4 *vel_in,
                                __global float4 *pos_out, __global float4 *vel_out, uint axis,
-                               uint line_len, uint stride, __local float *keys,
-                               __local uint *ids, __local uint *slots) {
+                               uint line_len, uint stride, __local ulong *keys,
+                               __local uint *slots) {
     uint base = line_base(get_group_id(0), line_len, stride);
     uint lid = get_local_id(0), lsz = get_local_size(0);
     for (uint i = lid; i < line_len; i += lsz) {
-        float4 p = pos_in[base + i * stride];
-        keys[i] = axis_key(p, axis);
-        ids[i] = record_id(p);
+        keys[i] = sort_key(pos_in[base + i * stride], axis);
         slots[i] = i;
     }
     barrier(CLK_LOCAL_MEM_FENCE);
@@ -35,23 +36,59 @@ __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const flo
         for (uint j = k >> 1; j > 0; j >>= 1) {
             for (uint t = lid; t < half_len; t += lsz) {
                 uint a = 2 * j * (t / j) + (t % j), b = a + j;
-                int ascending = (a & k) == 0;
-                if (key_greater(keys[a], ids[a], keys[b], ids[b]) == ascending) {
-                    float key = keys[a];
-                    uint id = ids[a], slot = slots[a];
-                    keys[a] = keys[b];
-                    ids[a] = ids[b];
-                    slots[a] = slots[b];
-                    keys[b] = key;
-                    ids[b] = id;
-                    slots[b] = slot;
-                }
+                ulong ka = keys[a], kb = keys[b];
+                uint sa = slots[a], sb = slots[b];
+                int swap = (ka > kb) == ((a & k) == 0);
+                keys[a] = swap ? kb : ka;
+                keys[b] = swap ? ka : kb;
+                slots[a] = swap ? sb : sa;
+                slots[b] = swap ? sa : sb;
             }
             barrier(CLK_LOCAL_MEM_FENCE);
         }
     }
     for (uint i = lid; i < line_len; i += lsz) {
         uint from = base + slots[i] * stride, to = base + i * stride;
+        pos_out[to] = pos_in[from];
+        vel_out[to] = vel_in[from];
+    }
+}
+
+/* The same sort with one work-item per line, each owning a strided slice of
+ * local memory (element i of lane l at i * lanes + l): no barriers, and
+ * neighbouring lanes touch neighbouring words. Suits CPUs. */
+__kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
+                                      __global const float4 *vel_in, __global float4 *pos_out,
+                                      __global float4 *vel_out, uint axis, uint line_len,
+                                      uint stride, __local ulong *keys, __local uint *slots) {
+    uint lanes = get_local_size(0), lane = get_local_id(0);
+    __local ulong *key = keys + lane;
+    __local uint *slot = slots + lane;
+    uint base = line_base(get_global_id(0), line_len, stride);
+    for (uint i = 0; i < line_len; i++) {
+        key[i * lanes] = sort_key(pos_in[base + i * stride], axis);
+        slot[i * lanes] = i;
+    }
+    uint half_len = line_len >> 1;
+    for (uint k = 2; k <= line_len; k <<= 1) {
+        for (uint j = k >> 1; j > 0; j >>= 1) {
+            for (uint t = 0; t < half_len; t++) {
+                uint a = ((t & ~(j - 1)) << 1) | (t & (j - 1)), b = a + j;
+                ulong ka = key[a * lanes], kb = key[b * lanes];
+                uint sa = slot[a * lanes], sb = slot[b * lanes];
+                int swap = (ka > kb) == ((a & k) == 0);
+                key[a * lanes] = swap ? kb : ka;
+                key[b * lanes] = swap ? ka : kb;
+                slot[a * lanes] = swap ? sb : sa;
+                slot[b * lanes] = swap ? sa : sb;
+                /* Uniform for the whole group: it makes the runtime's loop
+                 * over work-items the innermost one, so it vectorizes. */
+                barrier(CLK_LOCAL_MEM_FENCE);
+            }
+        }
+    }
+    for (uint i = 0; i < line_len; i++) {
+        uint from = base + slot[i * lanes] * stride, to = base + i * stride;
         pos_out[to] = pos_in[from];
         vel_out[to] = vel_in[from];
     }
@@ -66,12 +103,10 @@ __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint a
     uint half_len = line_len >> 1;
     uint line = t / half_len, u = t % half_len;
     uint a = 2 * j * (u / j) + (u % j), b = a + j;
-    int ascending = (a & k) == 0;
     uint base = line_base(line, line_len, stride);
     uint ca = base + a * stride, cb = base + b * stride;
     float4 pa = pos[ca], pb = pos[cb];
-    if (key_greater(axis_key(pa, axis), record_id(pa), axis_key(pb, axis), record_id(pb)) ==
-        ascending) {
+    if ((sort_key(pa, axis) > sort_key(pb, axis)) == ((a & k) == 0)) {
         float4 va = vel[ca];
         pos[ca] = pb;
         pos[cb] = pa;

@@ -213,6 +213,9 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
                                    sizeof ctx->global_mem_bytes, &ctx->global_mem_bytes, NULL));
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_MEM_ALLOC_SIZE,
                                    sizeof ctx->max_alloc_bytes, &ctx->max_alloc_bytes, NULL));
+    cl_device_type type = 0;
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_TYPE, sizeof type, &type, NULL));
+    ctx->is_cpu = (type & CL_DEVICE_TYPE_CPU) != 0;
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)platform, 0};
     ctx->cl = clCreateContext(props, 1, &device, NULL, NULL, &err);
     NGRIDI_CL(ctx, err);

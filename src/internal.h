@@ -36,11 +36,50 @@ typedef struct ngridi_physics {
 typedef struct ngridi_kernels {
     cl_kernel place;          /* id-order staging -> lattice records */
     cl_kernel extract;        /* lattice records -> id-order staging */
-    cl_kernel sort_lines;     /* bitonic sort of whole lattice lines in local memory */
+    cl_kernel sort_lines;     /* bitonic sort of whole lattice lines, a work-group each */
+    cl_kernel sort_lines_serial; /* the same, a work-item each (CPUs) */
     cl_kernel sort_step;      /* one global bitonic compare-exchange stage */
     cl_kernel gather;         /* extended Moore gather + collide */
     cl_kernel integrate;      /* external forces, integrator, walls */
+    cl_kernel hash;           /* uniform grid: cell per record */
+    cl_kernel radix_count;    /* digit histogram per chunk */
+    cl_kernel scan;           /* exclusive prefix sum, one work-group */
+    cl_kernel radix_scatter;  /* stable scatter per chunk */
+    cl_kernel reorder;        /* records into cell order */
+    cl_kernel cell_ranges;    /* [start, end) per cell */
+    cl_kernel hash_collide;   /* 27-cell (9 in 2D) collide */
+    cl_kernel brute_collide;  /* all pairs, tiled */
+    cl_kernel metric_values;  /* energies and counts per record */
+    cl_kernel scatter_by_id;  /* impulses into id order */
+    cl_kernel force_error_values;
+    cl_kernel reduce;         /* partial sums or maxima per work-group */
+    cl_kernel counts_values;
 } ngridi_kernels;
+
+/* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
+typedef struct ngridi_grid {
+    float origin;
+    float inv_cell;
+    uint32_t size[4];
+    uint32_t cell_count;
+} ngridi_grid;
+
+/* Buffers of the uniform grid, allocated when first needed. */
+typedef struct ngridi_hash_buffers {
+    cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
+    cl_mem hist;             /* RADIX_BINS x chunks */
+    cl_mem cell_start, cell_end;
+    cl_mem overlap;          /* deepest overlap per record, for the metrics */
+    uint32_t cell_capacity;  /* cells the range buffers hold */
+    uint32_t chunks;
+} ngridi_hash_buffers;
+
+/* Scratch of ngrid_sim_measure: a copy of the state to run searches on. */
+typedef struct ngridi_probe_buffers {
+    cl_mem pos[2], vel[2], force, counts;
+    cl_mem by_id[2]; /* impulses in id order: the method's, the exact one's */
+    cl_mem values, partials;
+} ngridi_probe_buffers;
 
 typedef struct ngridi_program {
     char options[NGRIDI_OPTIONS_CAP];
@@ -57,6 +96,7 @@ struct ngrid_context {
     cl_ulong local_mem_bytes;
     cl_ulong global_mem_bytes;
     cl_ulong max_alloc_bytes;
+    int is_cpu;
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
@@ -85,6 +125,10 @@ struct ngrid_sim {
     cl_mem staging_pos;    /* count*dims floats in id order, for read/write */
     cl_mem staging_vel;
     uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
+    int sort_path;          /* test hook: NGRIDI_SORT_PATH_* */
+
+    ngridi_hash_buffers hash;
+    ngridi_probe_buffers probe;
 
     const ngridi_kernels *kernels; /* the current variant's, owned by the context */
     uint64_t steps_done;
@@ -157,6 +201,25 @@ int ngridi_ng_gather(ngrid_sim *sim);
 /* Build options of the sim's current kernel variant. */
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap);
 
+/* ---- uniform grid (hash_method.c) and brute force (brute_method.c) ---- */
+
+/* Hash, stable radix sort and cell ranges; the state ends in cell order. */
+int ngridi_hash_organize(ngrid_sim *sim, int phase);
+/* 27-cell collide into sim->force, sim->counts and the overlap buffer. */
+int ngridi_hash_collide(ngrid_sim *sim);
+/* All pairs into sim->force, sim->counts and the overlap buffer. */
+int ngridi_brute_collide(ngrid_sim *sim);
+/* Allocates the uniform grid's buffers if they are missing. */
+int ngridi_hash_reserve(ngrid_sim *sim);
+void ngridi_hash_release(ngrid_sim *sim);
+
+/* Organize + gather of `method` on the sim's current buffers. */
+int ngridi_method_search(ngrid_sim *sim, int method);
+
+/* ---- metrics (metrics.c) ---- */
+
+void ngridi_probe_release(ngrid_sim *sim);
+
 /* ---- scenes (scenes.c) ---- */
 
 /* Fills pos (n*dims floats, id order) with scene `scene`; velocities zero. */
@@ -177,6 +240,14 @@ int ngridi_reference_step(const ngridi_physics *phys, uint32_t dims, uint32_t n,
                           double *vel, const uint32_t *cand_start, const uint32_t *cand,
                           uint32_t *counts);
 
+/* How the full sort runs a line: chosen per device, or forced by tests. */
+enum {
+    NGRIDI_SORT_PATH_AUTO = 0,   /* serial lanes on CPUs, work-groups elsewhere */
+    NGRIDI_SORT_PATH_SERIAL = 1, /* a work-item per line */
+    NGRIDI_SORT_PATH_GROUP = 2,  /* a work-group per line */
+    NGRIDI_SORT_PATH_GLOBAL = 3  /* every stage in global memory */
+};
+
 /* ---- test hooks (sim.c): internal, for the test suites ---- */
 
 /* Copies the raw lattice: cells float4 positions (w holds the id's bits;
@@ -185,5 +256,7 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 /* Overrides the local-memory line capacity of the sort (0 = device limit), so
  * tests can drive the global-memory fallback on small lattices. */
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
+/* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
+void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
 
 #endif /* NGRID_INTERNAL_H */

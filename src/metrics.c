@@ -1,11 +1,222 @@
-/* Metrics on the current state (ngrid_sim_measure). */
+/* Metrics on the current state (ngrid_sim_measure). Everything runs on the
+ * device: searches on a copy of the state (so the state never changes),
+ * per-particle values, then work-group partial sums that the host finishes
+ * in double precision. */
+#include <math.h>
+#include <stdlib.h>
+
 #include "internal.h"
+
+#define REDUCE_GROUP 256
+
+/* The kernel-side selectors of ngrid_metric_values (cl/metrics.cl). */
+enum { VALUE_KINETIC = 0, VALUE_TOTAL = 1, VALUE_ESCAPED = 2, VALUE_NONFINITE = 3 };
+enum { REDUCE_SUM = 0, REDUCE_MAX = 1 };
+
+static int reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
+    if (*buf) return NGRID_OK;
+    cl_int err;
+    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+static size_t reduce_groups(size_t count) { return (count + REDUCE_GROUP - 1) / REDUCE_GROUP; }
+
+static int probe_reserve(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    ngridi_probe_buffers *b = &sim->probe;
+    size_t records = (size_t)sim->cells * 4 * sizeof(cl_float);
+    size_t by_id = (size_t)sim->particle_count * 4 * sizeof(cl_float);
+    size_t values = (size_t)sim->cells * 2; /* >= 2 per particle for the force error */
+    int status = NGRID_OK;
+    cl_mem *per_record[] = {&b->pos[0], &b->pos[1], &b->vel[0], &b->vel[1], &b->force};
+    for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
+        status = reserve(ctx, per_record[i], records);
+    if (status == NGRID_OK)
+        status = reserve(ctx, &b->counts, (size_t)sim->particle_count * sizeof(cl_uint));
+    if (status == NGRID_OK) status = reserve(ctx, &b->by_id[0], by_id);
+    if (status == NGRID_OK) status = reserve(ctx, &b->by_id[1], by_id);
+    if (status == NGRID_OK) status = reserve(ctx, &b->values, values * sizeof(cl_float));
+    if (status == NGRID_OK)
+        status = reserve(ctx, &b->partials, (reduce_groups(values) * 2 + 2) * sizeof(cl_float));
+    return status;
+}
+
+void ngridi_probe_release(ngrid_sim *sim) {
+    ngridi_probe_buffers *b = &sim->probe;
+    cl_mem *all[] = {&b->pos[0],   &b->pos[1],   &b->vel[0],  &b->vel[1],    &b->force,
+                     &b->counts,   &b->by_id[0], &b->by_id[1], &b->values,   &b->partials};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+        if (*all[i]) clReleaseMemObject(*all[i]);
+        *all[i] = NULL;
+    }
+}
+
+/* Sums (or maxima) of `stride` interleaved series of `count` values each. */
+static int reduce(ngrid_sim *sim, cl_mem values, uint32_t count, uint32_t stride, int op,
+                  double *out) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->reduce;
+    size_t groups = reduce_groups(count);
+    cl_uint n = count, s = stride, o = (cl_uint)op;
+    cl_int err = CL_SUCCESS;
+    err |= clSetKernelArg(k, 0, sizeof(cl_mem), &values);
+    err |= clSetKernelArg(k, 1, sizeof n, &n);
+    err |= clSetKernelArg(k, 2, sizeof s, &s);
+    err |= clSetKernelArg(k, 3, sizeof o, &o);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &sim->probe.partials);
+    err |= clSetKernelArg(k, 5, REDUCE_GROUP * sizeof(cl_float), NULL);
+    NGRIDI_CL(ctx, err);
+    int status = ngridi_enqueue(sim, k, groups * REDUCE_GROUP, REDUCE_GROUP, 0);
+    if (status != NGRID_OK) return status;
+    float *partials = malloc(groups * stride * sizeof *partials);
+    NGRIDI_FAIL_IF(ctx, !partials, NGRID_ERR_OUT_OF_MEMORY, "measure: out of host memory");
+    err = clEnqueueReadBuffer(ctx->queue, sim->probe.partials, CL_TRUE, 0,
+                              groups * stride * sizeof *partials, partials, 0, NULL, NULL);
+    if (err == CL_SUCCESS) {
+        for (uint32_t j = 0; j < stride; j++) {
+            double acc = 0.0;
+            for (size_t g = 0; g < groups; g++) {
+                double v = partials[g * stride + j];
+                acc = op == REDUCE_SUM ? acc + v : (g == 0 || v > acc ? v : acc);
+            }
+            out[j] = acc;
+        }
+    }
+    free(partials);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+/* Runs `method`'s search on a copy of the state, leaving the state as it
+ * was: its contact total, its impulses in id order (by_id may be NULL). */
+static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_id) {
+    ngrid_context *ctx = sim->ctx;
+    ngridi_probe_buffers *b = &sim->probe;
+    size_t bytes = (size_t)sim->cells * 4 * sizeof(cl_float);
+    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->pos[sim->cur], b->pos[0], 0, 0, bytes, 0,
+                                       NULL, NULL));
+    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->vel[sim->cur], b->vel[0], 0, 0, bytes, 0,
+                                       NULL, NULL));
+    ngrid_sim saved = *sim;
+    sim->pos[0] = b->pos[0];
+    sim->pos[1] = b->pos[1];
+    sim->vel[0] = b->vel[0];
+    sim->vel[1] = b->vel[1];
+    sim->cur = 0;
+    sim->force = b->force;
+    sim->counts = b->counts;
+    int status = ngridi_method_search(sim, method);
+    cl_uint records = sim->cells, n = sim->particle_count;
+    if (status == NGRID_OK && contacts) {
+        cl_kernel k = sim->kernels->counts_values;
+        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &b->counts);
+        err |= clSetKernelArg(k, 1, sizeof(cl_mem), &b->values);
+        err |= clSetKernelArg(k, 2, sizeof n, &n);
+        status = err == CL_SUCCESS ? ngridi_enqueue(sim, k, n, 0, 0)
+                                   : ngridi_fail_cl(ctx, err, "clSetKernelArg(counts_values)");
+        if (status == NGRID_OK) status = reduce(sim, b->values, n, 1, REDUCE_SUM, contacts);
+    }
+    if (status == NGRID_OK && by_id) {
+        cl_kernel k = sim->kernels->scatter_by_id;
+        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+        err |= clSetKernelArg(k, 1, sizeof(cl_mem), &b->force);
+        err |= clSetKernelArg(k, 2, sizeof(cl_mem), &by_id);
+        err |= clSetKernelArg(k, 3, sizeof records, &records);
+        err |= clSetKernelArg(k, 4, sizeof n, &n);
+        status = err == CL_SUCCESS ? ngridi_enqueue(sim, k, records, 0, 0)
+                                   : ngridi_fail_cl(ctx, err, "clSetKernelArg(scatter_by_id)");
+    }
+    sim->pos[0] = saved.pos[0];
+    sim->pos[1] = saved.pos[1];
+    sim->vel[0] = saved.vel[0];
+    sim->vel[1] = saved.vel[1];
+    sim->cur = saved.cur;
+    sim->force = saved.force;
+    sim->counts = saved.counts;
+    return status;
+}
+
+static int state_sum(ngrid_sim *sim, int which, double *value) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->metric_values;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells, metric = (cl_uint)which;
+    cl_int err = CL_SUCCESS;
+    err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->probe.values);
+    err |= clSetKernelArg(k, 3, sizeof records, &records);
+    err |= clSetKernelArg(k, 4, sizeof metric, &metric);
+    err |= clSetKernelArg(k, 5, sizeof phys, &phys);
+    NGRIDI_CL(ctx, err);
+    int status = ngridi_enqueue(sim, k, records, 0, 0);
+    return status == NGRID_OK ? reduce(sim, sim->probe.values, records, 1, REDUCE_SUM, value)
+                              : status;
+}
+
+static int contact_recall(ngrid_sim *sim, int method, double *value) {
+    double found = 0.0, exact = 0.0;
+    int status = probe_search(sim, method, &found, NULL);
+    if (status == NGRID_OK) status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, &exact, NULL);
+    if (status != NGRID_OK) return status;
+    NGRIDI_FAIL_IF(sim->ctx, exact == 0.0, NGRID_ERR_INVALID_ARG,
+                   "measure: the state has no contacts, so contact recall is undefined");
+    *value = found / exact;
+    return NGRID_OK;
+}
+
+static int force_error(ngrid_sim *sim, int method, double *value) {
+    ngridi_probe_buffers *b = &sim->probe;
+    int status = probe_search(sim, method, NULL, b->by_id[0]);
+    if (status == NGRID_OK)
+        status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, NULL, b->by_id[1]);
+    if (status != NGRID_OK) return status;
+    cl_kernel k = sim->kernels->force_error_values;
+    cl_uint n = sim->particle_count;
+    cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &b->by_id[0]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &b->by_id[1]);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &b->values);
+    err |= clSetKernelArg(k, 3, sizeof n, &n);
+    NGRIDI_CL(sim->ctx, err);
+    status = ngridi_enqueue(sim, k, n, 0, 0);
+    double sums[2] = {0.0, 0.0};
+    if (status == NGRID_OK) status = reduce(sim, b->values, n, 2, REDUCE_SUM, sums);
+    if (status != NGRID_OK) return status;
+    NGRIDI_FAIL_IF(sim->ctx, sums[1] == 0.0, NGRID_ERR_INVALID_ARG,
+                   "measure: the exact contact force is zero, so the force error is undefined");
+    *value = sqrt(sums[0] / sums[1]);
+    return NGRID_OK;
+}
+
+static int max_penetration(ngrid_sim *sim, double *value) {
+    int status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, NULL, NULL);
+    double deepest = 0.0;
+    if (status == NGRID_OK)
+        status = reduce(sim, sim->hash.overlap, sim->cells, 1, REDUCE_MAX, &deepest);
+    if (status != NGRID_OK) return status;
+    *value = deepest / sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+    return NGRID_OK;
+}
 
 int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value) {
     if (!sim) return NGRID_ERR_INVALID_ARG;
-    NGRIDI_FAIL_IF(sim->ctx, !value, NGRID_ERR_INVALID_ARG, "measure: value is NULL");
-    NGRIDI_FAIL_IF(sim->ctx, metric < NGRID_METRIC_CONTACT_RECALL || metric > NGRID_METRIC_NONFINITE,
+    ngrid_context *ctx = sim->ctx;
+    NGRIDI_FAIL_IF(ctx, !value, NGRID_ERR_INVALID_ARG, "measure: value is NULL");
+    NGRIDI_FAIL_IF(ctx, metric < NGRID_METRIC_CONTACT_RECALL || metric > NGRID_METRIC_NONFINITE,
                    NGRID_ERR_INVALID_ARG, "measure: unknown metric %d", metric);
-    return ngridi_fail(sim->ctx, NGRID_ERR_UNSUPPORTED,
-                       "measure: metric %d needs the exact methods, not built yet", metric);
+    int status = probe_reserve(sim);
+    if (status != NGRID_OK) return status;
+    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
+    switch (metric) {
+    case NGRID_METRIC_CONTACT_RECALL: return contact_recall(sim, method, value);
+    case NGRID_METRIC_FORCE_ERROR: return force_error(sim, method, value);
+    case NGRID_METRIC_KINETIC_ENERGY: return state_sum(sim, VALUE_KINETIC, value);
+    case NGRID_METRIC_TOTAL_ENERGY: return state_sum(sim, VALUE_TOTAL, value);
+    case NGRID_METRIC_MAX_PENETRATION: return max_penetration(sim, value);
+    case NGRID_METRIC_ESCAPED: return state_sum(sim, VALUE_ESCAPED, value);
+    default: return state_sum(sim, VALUE_NONFINITE, value);
+    }
 }

@@ -1,5 +1,6 @@
 /* The neighborhood grid: lattice shape, the full per-axis sort, the gather. */
 #include <stdio.h>
+#include <stdlib.h>
 
 #include "internal.h"
 
@@ -34,34 +35,69 @@ static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
     return limit;
 }
 
-/* Longest line the local-memory kernel can sort: 12 bytes per cell. */
-static uint32_t local_line_capacity(const ngrid_sim *sim) {
-    cl_ulong cap = sim->ctx->local_mem_bytes / 12;
-    if (sim->sort_line_cap && sim->sort_line_cap < cap) cap = sim->sort_line_cap;
-    return cap > 0x40000000u ? 0x40000000u : (uint32_t)cap;
+/* Local memory per line cell: a 64-bit key and a 32-bit slot. */
+#define SORT_BYTES_PER_CELL 12
+/* Lines per work-group of the serial kernel (its lanes). */
+#define SERIAL_LANES 16
+
+static void set_line_args(ngrid_sim *sim, cl_kernel k, uint32_t axis, uint32_t len,
+                          uint32_t stride, cl_int *err) {
+    cl_uint a = axis, l = len, s = stride;
+    int in = sim->cur, out = 1 - sim->cur;
+    *err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[in]);
+    *err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[in]);
+    *err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[out]);
+    *err |= clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[out]);
+    *err |= clSetKernelArg(k, 4, sizeof a, &a);
+    *err |= clSetKernelArg(k, 5, sizeof l, &l);
+    *err |= clSetKernelArg(k, 6, sizeof s, &s);
 }
 
-static int sort_axis_local(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t stride, int phase) {
+/* A work-group per line, a work-item per compare-exchange. */
+static int sort_axis_group(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t stride,
+                           int phase) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->sort_lines;
     size_t local = len / 2, limit = kernel_work_group_limit(ctx, k);
     while (local > limit) local >>= 1;
-    cl_uint a = axis, l = len, s = stride;
-    int in = sim->cur, out = 1 - sim->cur;
-    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[in]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[in]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[out]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[out]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof a, &a));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof l, &l));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof s, &s));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 7, len * sizeof(cl_float), NULL));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 8, len * sizeof(cl_uint), NULL));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 9, len * sizeof(cl_uint), NULL));
-    size_t lines = sim->cells / len;
-    int status = ngridi_enqueue(sim, k, lines * local, local, phase);
-    if (status == NGRID_OK) sim->cur = out;
+    cl_int err = CL_SUCCESS;
+    set_line_args(sim, k, axis, len, stride, &err);
+    err |= clSetKernelArg(k, 7, len * sizeof(cl_ulong), NULL);
+    err |= clSetKernelArg(k, 8, len * sizeof(cl_uint), NULL);
+    NGRIDI_CL(ctx, err);
+    int status = ngridi_enqueue(sim, k, (size_t)(sim->cells / len) * local, local, phase);
+    if (status == NGRID_OK) sim->cur = 1 - sim->cur;
     return status;
+}
+
+/* A work-item per line, SERIAL_LANES lines per work-group. */
+static int sort_axis_serial(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t stride,
+                            int phase) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->sort_lines_serial;
+    cl_uint lines = sim->cells / len;
+    size_t lanes = SERIAL_LANES < lines ? SERIAL_LANES : lines;
+    cl_int err = CL_SUCCESS;
+    set_line_args(sim, k, axis, len, stride, &err);
+    err |= clSetKernelArg(k, 7, lanes * len * sizeof(cl_ulong), NULL);
+    err |= clSetKernelArg(k, 8, lanes * len * sizeof(cl_uint), NULL);
+    NGRIDI_CL(ctx, err);
+    int status = ngridi_enqueue(sim, k, lines, lanes, phase);
+    if (status == NGRID_OK) sim->cur = 1 - sim->cur;
+    return status;
+}
+
+/* Which kernel sorts lines of len cells: local memory must hold them. */
+static int choose_sort_path(const ngrid_sim *sim, uint32_t len) {
+    cl_ulong local = sim->ctx->local_mem_bytes / SORT_BYTES_PER_CELL;
+    int path = sim->sort_path;
+    if (path == NGRIDI_SORT_PATH_AUTO)
+        path = sim->ctx->is_cpu ? NGRIDI_SORT_PATH_SERIAL : NGRIDI_SORT_PATH_GROUP;
+    if (sim->sort_line_cap && len > sim->sort_line_cap) return NGRIDI_SORT_PATH_GLOBAL;
+    if (path == NGRIDI_SORT_PATH_SERIAL && (cl_ulong)len * SERIAL_LANES > local)
+        path = NGRIDI_SORT_PATH_GROUP;
+    if (path == NGRIDI_SORT_PATH_GROUP && len > local) path = NGRIDI_SORT_PATH_GLOBAL;
+    return path;
 }
 
 /* Lines longer than local memory holds: every bitonic stage in global memory. */
@@ -88,13 +124,21 @@ static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
 }
 
 int ngridi_ng_full_sort(ngrid_sim *sim, int phase) {
-    uint32_t stride = 1, capacity = local_line_capacity(sim);
+    uint32_t stride = 1;
     for (uint32_t axis = 0; axis < sim->dims; axis++) {
         uint32_t len = sim->lattice[axis];
         int status = NGRID_OK;
-        if (len >= 2)
-            status = len <= capacity ? sort_axis_local(sim, axis, len, stride, phase)
-                                     : sort_axis_global(sim, axis, len, stride, phase);
+        if (len >= 2) {
+            switch (choose_sort_path(sim, len)) {
+            case NGRIDI_SORT_PATH_SERIAL:
+                status = sort_axis_serial(sim, axis, len, stride, phase);
+                break;
+            case NGRIDI_SORT_PATH_GROUP:
+                status = sort_axis_group(sim, axis, len, stride, phase);
+                break;
+            default: status = sort_axis_global(sim, axis, len, stride, phase);
+            }
+        }
         if (status != NGRID_OK) return status;
         stride *= len;
     }

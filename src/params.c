@@ -79,8 +79,6 @@ void ngridi_param_defaults(uint32_t dims, int64_t *iparam, double *fparam) {
 
 /* Values whose feature this build does not have yet: the reason, or NULL. */
 static const char *unsupported_reason(int param, double value) {
-    if (param == NGRID_PARAM_METHOD && value != NGRID_METHOD_NEIGHBORHOOD_GRID)
-        return "only the neighborhood grid method is built so far";
     if (param == NGRID_PARAM_SORT && value == NGRID_SORT_INCREMENTAL)
         return "the incremental sort is not built yet";
     if (param == NGRID_PARAM_INTEGRATOR && value != NGRID_INTEGRATOR_EULER)

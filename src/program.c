@@ -75,10 +75,10 @@ static int load_sources(ngrid_context *ctx, char **out) {
 }
 
 static void release_kernels(ngridi_kernels *k) {
-    cl_kernel *all[] = {&k->place, &k->extract, &k->sort_lines, &k->sort_step,
-                        &k->gather, &k->integrate};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++)
-        if (*all[i]) clReleaseKernel(*all[i]);
+    /* ngridi_kernels holds only cl_kernel members. */
+    cl_kernel *all = (cl_kernel *)k;
+    for (size_t i = 0; i < sizeof *k / sizeof(cl_kernel); i++)
+        if (all[i]) clReleaseKernel(all[i]);
 }
 
 static int create_kernel(ngrid_context *ctx, cl_program program, const char *name, cl_kernel *out) {
@@ -98,6 +98,20 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
         cl_kernel *slot;
     } table[] = {{"ngrid_place", &k->place},           {"ngrid_extract", &k->extract},
                  {"ngrid_sort_lines", &k->sort_lines}, {"ngrid_sort_step", &k->sort_step},
+                 {"ngrid_sort_lines_serial", &k->sort_lines_serial},
+                 {"ngrid_hash", &k->hash},
+                 {"ngrid_radix_count", &k->radix_count},
+                 {"ngrid_scan", &k->scan},
+                 {"ngrid_radix_scatter", &k->radix_scatter},
+                 {"ngrid_reorder", &k->reorder},
+                 {"ngrid_cell_ranges", &k->cell_ranges},
+                 {"ngrid_hash_collide", &k->hash_collide},
+                 {"ngrid_brute_collide", &k->brute_collide},
+                 {"ngrid_metric_values", &k->metric_values},
+                 {"ngrid_scatter_by_id", &k->scatter_by_id},
+                 {"ngrid_force_error_values", &k->force_error_values},
+                 {"ngrid_reduce", &k->reduce},
+                 {"ngrid_counts_values", &k->counts_values},
                  {"ngrid_gather", &k->gather},         {"ngrid_integrate", &k->integrate}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
         int status = create_kernel(ctx, program, table[i].name, table[i].slot);

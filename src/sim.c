@@ -151,6 +151,8 @@ void ngrid_sim_destroy(ngrid_sim *sim) {
     if (sim->ctx->queue) clFinish(sim->ctx->queue);
     release_events(sim);
     release_buffers(sim);
+    ngridi_hash_release(sim);
+    ngridi_probe_release(sim);
     free(sim);
 }
 
@@ -321,13 +323,26 @@ static int integrate(ngrid_sim *sim) {
     return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
 }
 
+int ngridi_method_search(ngrid_sim *sim, int method) {
+    int status;
+    switch (method) {
+    case NGRID_METHOD_UNIFORM_GRID:
+        status = ngridi_hash_organize(sim, NGRID_PHASE_ORGANIZE);
+        return status == NGRID_OK ? ngridi_hash_collide(sim) : status;
+    case NGRID_METHOD_BRUTE_FORCE: return ngridi_brute_collide(sim);
+    default:
+        status = ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
+        return status == NGRID_OK ? ngridi_ng_gather(sim) : status;
+    }
+}
+
 int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
     NGRID_SIM_CHECK(sim);
+    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
     for (uint32_t s = 0; s < steps; s++) {
         sim->recording = s + 1 == steps;
         if (sim->recording) release_events(sim);
-        int status = ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
-        if (status == NGRID_OK) status = ngridi_ng_gather(sim);
+        int status = ngridi_method_search(sim, method);
         if (status == NGRID_OK) status = integrate(sim);
         sim->recording = 0;
         if (status != NGRID_OK) return status;
@@ -408,4 +423,8 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap) {
     if (sim) sim->sort_line_cap = cap;
+}
+
+void ngridi_sim_set_sort_path(ngrid_sim *sim, int path) {
+    if (sim) sim->sort_path = path;
 }

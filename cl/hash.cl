@@ -1,0 +1,211 @@
+/* The uniform grid (the NVIDIA particles sample's spatial hash, exact): a
+ * cell of at least 2R per particle, a stable LSD radix sort of (cell, record)
+ * in chunks, cell ranges, and the 27-cell (9 in 2D) collide. */
+
+#define RADIX_BITS 8
+#define RADIX_BINS (1u << RADIX_BITS)
+
+typedef struct ngrid_grid {
+    float origin;   /* box minimum, every axis */
+    float inv_cell; /* 1 / cell size */
+    uint size[4];   /* cells per axis (z is 1 in 2D), unused */
+    uint cell_count;
+} ngrid_grid;
+
+/* The cell of a position, clamped to the grid: outside the box means the
+ * border cell, never a wrap-around. */
+inline int4 grid_cell(float4 p, ngrid_grid G) {
+    float4 f = floor((p - (float4)(G.origin)) * G.inv_cell);
+    int4 c = convert_int4_sat(f);
+    c = clamp(c, (int4)(0), (int4)((int)G.size[0] - 1, (int)G.size[1] - 1, (int)G.size[2] - 1, 0));
+#if NG_DIMS == 2
+    c.z = 0;
+#endif
+    c.w = 0;
+    return c;
+}
+
+inline uint grid_index(int4 c, ngrid_grid G) {
+    return (uint)c.x + G.size[0] * ((uint)c.y + G.size[1] * (uint)c.z);
+}
+
+/* Cell per record; sentinels get cell_count so they sort last. */
+__kernel void ngrid_hash(__global const float4 *pos, __global uint *keys, __global uint *vals,
+                         uint records, uint particle_count, ngrid_grid G) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    float4 p = pos[i];
+    keys[i] = record_id(p) >= particle_count ? G.cell_count : grid_index(grid_cell(p, G), G);
+    vals[i] = i;
+}
+
+/* Radix pass, step 1: each work-item counts the digits of one chunk into
+ * hist[digit * chunk_count + chunk] (digit-major, so one scan orders it). */
+__kernel void ngrid_radix_count(__global const uint *keys, __global uint *hist, uint records,
+                                uint chunk_len, uint chunk_count, uint shift) {
+    uint chunk = get_global_id(0);
+    if (chunk >= chunk_count) return;
+    uint counts[RADIX_BINS];
+    for (uint b = 0; b < RADIX_BINS; b++) counts[b] = 0;
+    uint end = min(records, (chunk + 1) * chunk_len);
+    for (uint i = chunk * chunk_len; i < end; i++) counts[(keys[i] >> shift) & (RADIX_BINS - 1)]++;
+    for (uint b = 0; b < RADIX_BINS; b++) hist[b * chunk_count + chunk] = counts[b];
+}
+
+/* Exclusive prefix sum of count values in one work-group: each work-item
+ * scans a contiguous segment, the segment totals are scanned in local
+ * memory, then added back. */
+__kernel void ngrid_scan(__global uint *values, uint count, __local uint *totals) {
+    uint lid = get_local_id(0), lsz = get_local_size(0);
+    uint seg = (count + lsz - 1) / lsz;
+    uint begin = min(count, lid * seg), end = min(count, begin + seg);
+    uint sum = 0;
+    for (uint i = begin; i < end; i++) {
+        uint v = values[i];
+        values[i] = sum;
+        sum += v;
+    }
+    totals[lid] = sum;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (lid == 0) {
+        uint run = 0;
+        for (uint t = 0; t < lsz; t++) {
+            uint v = totals[t];
+            totals[t] = run;
+            run += v;
+        }
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+    uint offset = totals[lid];
+    for (uint i = begin; i < end; i++) values[i] += offset;
+}
+
+/* Radix pass, step 2: each chunk scatters its records in order (stable). */
+__kernel void ngrid_radix_scatter(__global const uint *keys_in, __global const uint *vals_in,
+                                  __global uint *keys_out, __global uint *vals_out,
+                                  __global const uint *hist, uint records, uint chunk_len,
+                                  uint chunk_count, uint shift) {
+    uint chunk = get_global_id(0);
+    if (chunk >= chunk_count) return;
+    uint next[RADIX_BINS];
+    for (uint b = 0; b < RADIX_BINS; b++) next[b] = hist[b * chunk_count + chunk];
+    uint end = min(records, (chunk + 1) * chunk_len);
+    for (uint i = chunk * chunk_len; i < end; i++) {
+        uint key = keys_in[i];
+        uint slot = next[(key >> shift) & (RADIX_BINS - 1)]++;
+        keys_out[slot] = key;
+        vals_out[slot] = vals_in[i];
+    }
+}
+
+/* Records into cell order, so each cell's particles are contiguous. */
+__kernel void ngrid_reorder(__global const float4 *pos_in, __global const float4 *vel_in,
+                            __global float4 *pos_out, __global float4 *vel_out,
+                            __global const uint *order, uint records) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    uint from = order[i];
+    pos_out[i] = pos_in[from];
+    vel_out[i] = vel_in[from];
+}
+
+/* [start, end) of every occupied cell from the sorted keys; the others stay
+ * empty (both zero, filled before). */
+__kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_start,
+                                __global uint *cell_end, uint records, uint cell_count) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    uint key = keys[i];
+    if (key >= cell_count) return;
+    if (i == 0 || keys[i - 1] != key) cell_start[key] = i;
+    if (i + 1 == records || keys[i + 1] != key) cell_end[key] = i + 1;
+}
+
+/* Collide against every particle of the 3^d cells around (clamped at the
+ * grid border). Also the deepest overlap per particle, for the metrics. */
+__kernel void ngrid_hash_collide(__global const float4 *pos, __global const float4 *vel,
+                                 __global float4 *impulse, __global uint *counts,
+                                 __global float *overlap, __global const uint *cell_start,
+                                 __global const uint *cell_end, uint records, ngrid_grid G,
+                                 ngrid_physics P) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    float4 p = pos[i];
+    uint id = record_id(p);
+    if (id >= P.particle_count) {
+        impulse[i] = (float4)(0.0f);
+        overlap[i] = 0.0f;
+        return;
+    }
+    float4 v = vel[i];
+    int4 c = grid_cell(p, G);
+    int x0 = max(c.x - 1, 0), x1 = min(c.x + 1, (int)G.size[0] - 1);
+    int y0 = max(c.y - 1, 0), y1 = min(c.y + 1, (int)G.size[1] - 1);
+#if NG_DIMS == 3
+    int z0 = max(c.z - 1, 0), z1 = min(c.z + 1, (int)G.size[2] - 1);
+#else
+    int z0 = 0, z1 = 0;
+#endif
+    float collide_dist = 2.0f * P.radius;
+    float4 sum = (float4)(0.0f);
+    uint touching = 0;
+    float deepest = 0.0f;
+    for (int z = z0; z <= z1; z++) {
+        for (int y = y0; y <= y1; y++) {
+            for (int x = x0; x <= x1; x++) {
+                uint cell = grid_index((int4)(x, y, z, 0), G);
+                uint end = cell_end[cell];
+                for (uint j = cell_start[cell]; j < end; j++) {
+                    if (j == i) continue;
+                    float4 q = pos[j];
+                    float4 rel_pos = dims_mask(q - p);
+                    float dist = sqrt(dot_dims(rel_pos, rel_pos));
+                    if (dist < collide_dist) {
+                        sum += pair_impulse(rel_pos, dist, dims_mask(vel[j] - v), collide_dist,
+                                            P.attraction, id, record_id(q), P);
+                        touching++;
+                        deepest = max(deepest, collide_dist - dist);
+                    }
+                }
+            }
+        }
+    }
+    impulse[i] = sum;
+    counts[id] = touching;
+    overlap[i] = deepest;
+}
+
+/* All pairs, tiled through local memory: the O(n^2) reference. */
+__kernel void ngrid_brute_collide(__global const float4 *pos, __global const float4 *vel,
+                                  __global float4 *impulse, __global uint *counts,
+                                  __global float *overlap, uint records, ngrid_physics P,
+                                  __local float4 *tile) {
+    uint i = get_global_id(0), lid = get_local_id(0), lsz = get_local_size(0);
+    float4 p = pos[i];
+    uint id = record_id(p);
+    int active = id < P.particle_count;
+    float4 v = vel[i];
+    float collide_dist = 2.0f * P.radius;
+    float4 sum = (float4)(0.0f);
+    uint touching = 0;
+    float deepest = 0.0f;
+    for (uint base = 0; base < records; base += lsz) {
+        tile[lid] = pos[base + lid];
+        barrier(CLK_LOCAL_MEM_FENCE);
+        for (uint t = 0; t < lsz; t++) {
+            float4 q = tile[t];
+            float4 rel_pos = dims_mask(q - p);
+            float dist = sqrt(dot_dims(rel_pos, rel_pos));
+            if (active && base + t != i && dist < collide_dist) {
+                sum += pair_impulse(rel_pos, dist, dims_mask(vel[base + t] - v), collide_dist,
+                                    P.attraction, id, record_id(q), P);
+                touching++;
+                deepest = max(deepest, collide_dist - dist);
+            }
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+    }
+    impulse[i] = active ? sum : (float4)(0.0f);
+    overlap[i] = deepest;
+    if (active) counts[id] = touching;
+}

@@ -1,0 +1,199 @@
+/* The uniform grid: cell hash, stable LSD radix sort of (cell, record) in
+ * chunks, cell ranges, and the 27-cell collide. Exact: no per-cell capacity,
+ * every particle in a neighbouring cell is tested. */
+#include <math.h>
+
+#include "internal.h"
+
+#define RADIX_BITS 8
+#define RADIX_BINS (1u << RADIX_BITS)
+/* Most cells the grid may have, whatever the radius: past it cells grow. */
+#define MAX_GRID_CELLS (1u << 22)
+#define SCAN_GROUP 256
+
+/* Cells of at least 2R (a hair more, so rounding can never split a contact
+ * over two cells that are not neighbours), clamped to MAX_GRID_CELLS. */
+static void grid_shape(const ngrid_sim *sim, ngridi_grid *g) {
+    double lo = sim->fparam[NGRID_PARAM_BOX_MIN - 200], hi = sim->fparam[NGRID_PARAM_BOX_MAX - 200];
+    double cell = 2.0 * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200] * (1.0 + 1e-5);
+    double extent = hi - lo;
+    double per_axis_cap = sim->dims == 3 ? cbrt((double)MAX_GRID_CELLS) : sqrt((double)MAX_GRID_CELLS);
+    double per_axis = ceil(extent / cell);
+    if (per_axis > per_axis_cap) {
+        per_axis = floor(per_axis_cap);
+        cell = extent / per_axis;
+    }
+    if (per_axis < 1) per_axis = 1;
+    uint32_t side = (uint32_t)per_axis;
+    g->origin = (float)lo;
+    g->inv_cell = (float)(1.0 / cell);
+    g->size[0] = side;
+    g->size[1] = side;
+    g->size[2] = sim->dims == 3 ? side : 1;
+    g->size[3] = 0;
+    g->cell_count = g->size[0] * g->size[1] * g->size[2];
+}
+
+/* Chunks of the radix sort: a few per compute unit on a CPU (each is one
+ * work-item's serial loop), many small ones elsewhere. */
+static uint32_t chunk_count(const ngrid_sim *sim) {
+    uint32_t chunk_len = sim->ctx->is_cpu ? 4096 : 256;
+    uint32_t chunks = (sim->cells + chunk_len - 1) / chunk_len;
+    return chunks ? chunks : 1;
+}
+
+static int reserve_buffer(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
+    if (*buf) return NGRID_OK;
+    cl_int err;
+    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+void ngridi_hash_release(ngrid_sim *sim) {
+    ngridi_hash_buffers *h = &sim->hash;
+    cl_mem *all[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1],
+                     &h->hist,    &h->cell_start, &h->cell_end, &h->overlap};
+    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
+        if (*all[i]) clReleaseMemObject(*all[i]);
+        *all[i] = NULL;
+    }
+    h->cell_capacity = 0;
+}
+
+int ngridi_hash_reserve(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    ngridi_hash_buffers *h = &sim->hash;
+    ngridi_grid grid;
+    grid_shape(sim, &grid);
+    /* The radius may have changed: regrow the cell ranges when needed. */
+    if (h->cell_capacity < grid.cell_count) {
+        if (h->cell_start) clReleaseMemObject(h->cell_start);
+        if (h->cell_end) clReleaseMemObject(h->cell_end);
+        h->cell_start = h->cell_end = NULL;
+        h->cell_capacity = 0;
+    }
+    size_t records = (size_t)sim->cells * sizeof(cl_uint);
+    h->chunks = chunk_count(sim);
+    int status = NGRID_OK;
+    cl_mem *per_record[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1]};
+    for (size_t i = 0; i < 4 && status == NGRID_OK; i++)
+        status = reserve_buffer(ctx, per_record[i], records);
+    if (status == NGRID_OK)
+        status = reserve_buffer(ctx, &h->overlap, (size_t)sim->cells * sizeof(cl_float));
+    if (status == NGRID_OK)
+        status = reserve_buffer(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
+    size_t ranges = (size_t)grid.cell_count * sizeof(cl_uint);
+    if (status == NGRID_OK) status = reserve_buffer(ctx, &h->cell_start, ranges);
+    if (status == NGRID_OK) status = reserve_buffer(ctx, &h->cell_end, ranges);
+    if (status == NGRID_OK) h->cell_capacity = grid.cell_count;
+    return status;
+}
+
+static int radix_pass(ngrid_sim *sim, int in, uint32_t shift, int phase) {
+    ngrid_context *ctx = sim->ctx;
+    const ngridi_kernels *k = sim->kernels;
+    ngridi_hash_buffers *h = &sim->hash;
+    cl_uint records = sim->cells, chunks = h->chunks, chunk_len = (records + chunks - 1) / chunks;
+    cl_uint sh = shift, hist_len = RADIX_BINS * chunks;
+    cl_int err = CL_SUCCESS;
+    err |= clSetKernelArg(k->radix_count, 0, sizeof(cl_mem), &h->keys[in]);
+    err |= clSetKernelArg(k->radix_count, 1, sizeof(cl_mem), &h->hist);
+    err |= clSetKernelArg(k->radix_count, 2, sizeof records, &records);
+    err |= clSetKernelArg(k->radix_count, 3, sizeof chunk_len, &chunk_len);
+    err |= clSetKernelArg(k->radix_count, 4, sizeof chunks, &chunks);
+    err |= clSetKernelArg(k->radix_count, 5, sizeof sh, &sh);
+    err |= clSetKernelArg(k->scan, 0, sizeof(cl_mem), &h->hist);
+    err |= clSetKernelArg(k->scan, 1, sizeof hist_len, &hist_len);
+    err |= clSetKernelArg(k->scan, 2, SCAN_GROUP * sizeof(cl_uint), NULL);
+    err |= clSetKernelArg(k->radix_scatter, 0, sizeof(cl_mem), &h->keys[in]);
+    err |= clSetKernelArg(k->radix_scatter, 1, sizeof(cl_mem), &h->vals[in]);
+    err |= clSetKernelArg(k->radix_scatter, 2, sizeof(cl_mem), &h->keys[1 - in]);
+    err |= clSetKernelArg(k->radix_scatter, 3, sizeof(cl_mem), &h->vals[1 - in]);
+    err |= clSetKernelArg(k->radix_scatter, 4, sizeof(cl_mem), &h->hist);
+    err |= clSetKernelArg(k->radix_scatter, 5, sizeof records, &records);
+    err |= clSetKernelArg(k->radix_scatter, 6, sizeof chunk_len, &chunk_len);
+    err |= clSetKernelArg(k->radix_scatter, 7, sizeof chunks, &chunks);
+    err |= clSetKernelArg(k->radix_scatter, 8, sizeof sh, &sh);
+    NGRIDI_CL(ctx, err);
+    int status = ngridi_enqueue(sim, k->radix_count, chunks, 0, phase);
+    if (status == NGRID_OK) status = ngridi_enqueue(sim, k->scan, SCAN_GROUP, SCAN_GROUP, phase);
+    if (status == NGRID_OK) status = ngridi_enqueue(sim, k->radix_scatter, chunks, 0, phase);
+    return status;
+}
+
+int ngridi_hash_organize(ngrid_sim *sim, int phase) {
+    ngrid_context *ctx = sim->ctx;
+    const ngridi_kernels *k = sim->kernels;
+    ngridi_hash_buffers *h = &sim->hash;
+    int status = ngridi_hash_reserve(sim);
+    if (status != NGRID_OK) return status;
+    ngridi_grid grid;
+    grid_shape(sim, &grid);
+    cl_uint records = sim->cells, count = sim->particle_count, cells = grid.cell_count;
+    cl_int err = CL_SUCCESS;
+    err |= clSetKernelArg(k->hash, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(k->hash, 1, sizeof(cl_mem), &h->keys[0]);
+    err |= clSetKernelArg(k->hash, 2, sizeof(cl_mem), &h->vals[0]);
+    err |= clSetKernelArg(k->hash, 3, sizeof records, &records);
+    err |= clSetKernelArg(k->hash, 4, sizeof count, &count);
+    err |= clSetKernelArg(k->hash, 5, sizeof grid, &grid);
+    NGRIDI_CL(ctx, err);
+    status = ngridi_enqueue(sim, k->hash, records, 0, phase);
+    /* Keys run 0..cell_count (sentinels): sort only the bits they use. */
+    uint32_t bits = 0;
+    while (bits < 32 && (1ull << bits) <= cells) bits++;
+    int in = 0;
+    for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += RADIX_BITS) {
+        status = radix_pass(sim, in, shift, phase);
+        in = 1 - in;
+    }
+    if (status != NGRID_OK) return status;
+    int out = 1 - sim->cur;
+    err |= clSetKernelArg(k->reorder, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(k->reorder, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    err |= clSetKernelArg(k->reorder, 2, sizeof(cl_mem), &sim->pos[out]);
+    err |= clSetKernelArg(k->reorder, 3, sizeof(cl_mem), &sim->vel[out]);
+    err |= clSetKernelArg(k->reorder, 4, sizeof(cl_mem), &h->vals[in]);
+    err |= clSetKernelArg(k->reorder, 5, sizeof records, &records);
+    err |= clSetKernelArg(k->cell_ranges, 0, sizeof(cl_mem), &h->keys[in]);
+    err |= clSetKernelArg(k->cell_ranges, 1, sizeof(cl_mem), &h->cell_start);
+    err |= clSetKernelArg(k->cell_ranges, 2, sizeof(cl_mem), &h->cell_end);
+    err |= clSetKernelArg(k->cell_ranges, 3, sizeof records, &records);
+    err |= clSetKernelArg(k->cell_ranges, 4, sizeof cells, &cells);
+    NGRIDI_CL(ctx, err);
+    status = ngridi_enqueue(sim, k->reorder, records, 0, phase);
+    if (status != NGRID_OK) return status;
+    sim->cur = out;
+    cl_uint zero = 0;
+    NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, h->cell_start, &zero, sizeof zero, 0,
+                                       (size_t)cells * sizeof zero, 0, NULL, NULL));
+    NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, h->cell_end, &zero, sizeof zero, 0,
+                                       (size_t)cells * sizeof zero, 0, NULL, NULL));
+    return ngridi_enqueue(sim, k->cell_ranges, records, 0, phase);
+}
+
+int ngridi_hash_collide(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    const ngridi_kernels *k = sim->kernels;
+    ngridi_hash_buffers *h = &sim->hash;
+    ngridi_grid grid;
+    grid_shape(sim, &grid);
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells;
+    cl_kernel c = k->hash_collide;
+    cl_int err = CL_SUCCESS;
+    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &sim->force);
+    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &sim->counts);
+    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &h->overlap);
+    err |= clSetKernelArg(c, 5, sizeof(cl_mem), &h->cell_start);
+    err |= clSetKernelArg(c, 6, sizeof(cl_mem), &h->cell_end);
+    err |= clSetKernelArg(c, 7, sizeof records, &records);
+    err |= clSetKernelArg(c, 8, sizeof grid, &grid);
+    err |= clSetKernelArg(c, 9, sizeof phys, &phys);
+    NGRIDI_CL(ctx, err);
+    return ngridi_enqueue(sim, c, records, 0, NGRID_PHASE_GATHER);
+}
