@@ -1,5 +1,7 @@
 /* Sorting the neighborhood grid: every lattice line along one axis is sorted
- * by (coordinate on that axis, id). Lines are addressed by (line, stride):
+ * by (coordinate on that axis, id). Sorting one axis can break another's
+ * order, so a fully sorted state takes rounds of x, y(, z) passes until none
+ * changes anything (*changed stays 0); a step runs one round, as the paper. Lines are addressed by (line, stride):
  * cell k of line g is base + k * stride with
  * base = (g % stride) + (g / stride) * stride * line_len. */
 
@@ -22,8 +24,8 @@ inline ulong sort_key(float4 p, uint axis) {
  * from the input buffers to the output buffers. */
 __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const float4 *vel_in,
                                __global float4 *pos_out, __global float4 *vel_out, uint axis,
-                               uint line_len, uint stride, __local ulong *keys,
-                               __local uint *slots) {
+                               uint line_len, uint stride, __global uint *changed,
+                               __local ulong *keys, __local uint *slots) {
     uint base = line_base(get_group_id(0), line_len, stride);
     uint lid = get_local_id(0), lsz = get_local_size(0);
     for (uint i = lid; i < line_len; i += lsz) {
@@ -49,6 +51,7 @@ __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const flo
     }
     for (uint i = lid; i < line_len; i += lsz) {
         uint from = base + slots[i] * stride, to = base + i * stride;
+        if (slots[i] != i) *changed = 1u;
         pos_out[to] = pos_in[from];
         vel_out[to] = vel_in[from];
     }
@@ -60,7 +63,8 @@ __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const flo
 __kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
                                       __global const float4 *vel_in, __global float4 *pos_out,
                                       __global float4 *vel_out, uint axis, uint line_len,
-                                      uint stride, __local ulong *keys, __local uint *slots) {
+                                      uint stride, __global uint *changed,
+                                      __local ulong *keys, __local uint *slots) {
     uint lanes = get_local_size(0), lane = get_local_id(0);
     __local ulong *key = keys + lane;
     __local uint *slot = slots + lane;
@@ -89,6 +93,7 @@ __kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
     }
     for (uint i = 0; i < line_len; i++) {
         uint from = base + slot[i * lanes] * stride, to = base + i * stride;
+        if (slot[i * lanes] != i) *changed = 1u;
         pos_out[to] = pos_in[from];
         vel_out[to] = vel_in[from];
     }
@@ -97,7 +102,8 @@ __kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
 /* One compare-exchange stage (k, j) of bitonic sort over every line at once,
  * in place: the fallback for lines longer than local memory holds. */
 __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint axis,
-                              uint line_len, uint stride, uint k, uint j, uint pair_count) {
+                              uint line_len, uint stride, uint k, uint j, uint pair_count,
+                              __global uint *changed) {
     uint t = get_global_id(0);
     if (t >= pair_count) return;
     uint half_len = line_len >> 1;
@@ -108,6 +114,7 @@ __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint a
     float4 pa = pos[ca], pb = pos[cb];
     if ((sort_key(pa, axis) > sort_key(pb, axis)) == ((a & k) == 0)) {
         float4 va = vel[ca];
+        *changed = 1u;
         pos[ca] = pb;
         pos[cb] = pa;
         vel[ca] = vel[cb];

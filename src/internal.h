@@ -126,6 +126,8 @@ struct ngrid_sim {
     cl_mem staging_vel;
     uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
     int sort_path;          /* test hook: NGRIDI_SORT_PATH_* */
+    cl_mem sort_changed;    /* one uint: set by a sort pass that moved anything */
+    int sort_rounds;        /* rounds the last sort_until_sorted took */
 
     ngridi_hash_buffers hash;
     ngridi_probe_buffers probe;
@@ -194,8 +196,14 @@ int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
 /* Lattice shape for n particles: powers of two, product the smallest power of
  * two >= n, split as evenly as possible with x getting the surplus. */
 void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
-/* Sorts every lattice axis completely (bitonic), filing events under phase. */
+/* One round of the full sort: every line of every axis sorted completely
+ * (bitonic), filing events under phase. Sorting one axis can break the order
+ * of another, so one round leaves the lattice nearly, not always, sorted. */
 int ngridi_ng_full_sort(ngrid_sim *sim, int phase);
+/* Rounds until a round changes nothing (at most NGRIDI_MAX_SORT_ROUNDS;
+ * reads a device flag after each): after a scene load or a state write. */
+int ngridi_ng_sort_until_sorted(ngrid_sim *sim);
+#define NGRIDI_MAX_SORT_ROUNDS 256
 /* Gathers and collides into sim->force and sim->counts. */
 int ngridi_ng_gather(ngrid_sim *sim);
 /* Build options of the sim's current kernel variant. */

@@ -62,8 +62,9 @@ static int sort_axis_group(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t
     while (local > limit) local >>= 1;
     cl_int err = CL_SUCCESS;
     set_line_args(sim, k, axis, len, stride, &err);
-    err |= clSetKernelArg(k, 7, len * sizeof(cl_ulong), NULL);
-    err |= clSetKernelArg(k, 8, len * sizeof(cl_uint), NULL);
+    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &sim->sort_changed);
+    err |= clSetKernelArg(k, 8, len * sizeof(cl_ulong), NULL);
+    err |= clSetKernelArg(k, 9, len * sizeof(cl_uint), NULL);
     NGRIDI_CL(ctx, err);
     int status = ngridi_enqueue(sim, k, (size_t)(sim->cells / len) * local, local, phase);
     if (status == NGRID_OK) sim->cur = 1 - sim->cur;
@@ -79,8 +80,9 @@ static int sort_axis_serial(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     size_t lanes = SERIAL_LANES < lines ? SERIAL_LANES : lines;
     cl_int err = CL_SUCCESS;
     set_line_args(sim, k, axis, len, stride, &err);
-    err |= clSetKernelArg(k, 7, lanes * len * sizeof(cl_ulong), NULL);
-    err |= clSetKernelArg(k, 8, lanes * len * sizeof(cl_uint), NULL);
+    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &sim->sort_changed);
+    err |= clSetKernelArg(k, 8, lanes * len * sizeof(cl_ulong), NULL);
+    err |= clSetKernelArg(k, 9, lanes * len * sizeof(cl_uint), NULL);
     NGRIDI_CL(ctx, err);
     int status = ngridi_enqueue(sim, k, lines, lanes, phase);
     if (status == NGRID_OK) sim->cur = 1 - sim->cur;
@@ -112,6 +114,7 @@ static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof l, &l));
     NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof s, &s));
     NGRIDI_CL(ctx, clSetKernelArg(k, 7, sizeof pairs, &pairs));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 8, sizeof(cl_mem), &sim->sort_changed));
     for (cl_uint stage = 2; stage <= len; stage <<= 1) {
         for (cl_uint j = stage >> 1; j > 0; j >>= 1) {
             NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof stage, &stage));
@@ -141,6 +144,22 @@ int ngridi_ng_full_sort(ngrid_sim *sim, int phase) {
         }
         if (status != NGRID_OK) return status;
         stride *= len;
+    }
+    return NGRID_OK;
+}
+
+int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    for (int round = 0; round < NGRIDI_MAX_SORT_ROUNDS; round++) {
+        cl_uint changed = 0;
+        NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->sort_changed, CL_FALSE, 0,
+                                            sizeof changed, &changed, 0, NULL, NULL));
+        int status = ngridi_ng_full_sort(sim, 0);
+        if (status != NGRID_OK) return status;
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->sort_changed, CL_TRUE, 0,
+                                           sizeof changed, &changed, 0, NULL, NULL));
+        sim->sort_rounds = round + 1;
+        if (!changed) return NGRID_OK;
     }
     return NGRID_OK;
 }

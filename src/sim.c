@@ -75,8 +75,9 @@ static int create_buffer(ngrid_context *ctx, size_t bytes, cl_mem *out) {
 }
 
 static void release_buffers(ngrid_sim *sim) {
-    cl_mem *all[] = {&sim->pos[0], &sim->pos[1],   &sim->vel[0],         &sim->vel[1],
-                     &sim->force,  &sim->counts,   &sim->staging_pos,    &sim->staging_vel};
+    cl_mem *all[] = {&sim->pos[0], &sim->pos[1],      &sim->vel[0],         &sim->vel[1],
+                     &sim->force,  &sim->counts,      &sim->staging_pos,    &sim->staging_vel,
+                     &sim->sort_changed};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;
@@ -100,6 +101,7 @@ static int create_buffers(ngrid_sim *sim) {
         status = create_buffer(ctx, (size_t)sim->particle_count * sizeof(cl_uint), &sim->counts);
     if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_pos);
     if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_vel);
+    if (status == NGRID_OK) status = create_buffer(ctx, sizeof(cl_uint), &sim->sort_changed);
     if (status == NGRID_OK) {
         cl_uint zero = 0;
         NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->counts, &zero, sizeof zero, 0,
@@ -232,7 +234,7 @@ int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel) {
     NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof count, &count));
     NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof vel_flag, &vel_flag));
     int status = ngridi_enqueue(sim, k, cells, 0, 0);
-    if (status == NGRID_OK) status = ngridi_ng_full_sort(sim, 0);
+    if (status == NGRID_OK) status = ngridi_ng_sort_until_sorted(sim);
     return status;
 }
 
@@ -300,8 +302,6 @@ int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed) {
     int status = ngridi_scene_generate(scene, seed, sim->particle_count, sim->dims, &phys, pos);
     if (status == NGRID_ERR_INVALID_ARG)
         ngridi_fail(ctx, status, "load_scene: unknown scene %d", scene);
-    else if (status == NGRID_ERR_UNSUPPORTED)
-        ngridi_fail(ctx, status, "load_scene: scene %d is not built yet", scene);
     if (status == NGRID_OK) status = upload_state(sim, pos, NULL);
     free(pos);
     return status;
