@@ -1,0 +1,33 @@
+# ngrid-bench: the command line benchmarker (see ../../shared/BENCH.md).
+# It uses only the public header and links the public `ngrid` target; the
+# device listing also reads a few OpenCL device properties directly.
+if(NOT TARGET OpenCL::OpenCL)
+  find_package(OpenCL REQUIRED)
+endif()
+
+add_executable(ngrid-bench
+  bench/bench_main.c
+  bench/bench_options.c
+  bench/bench_csv.c
+  bench/bench_progress.c
+  bench/bench_session.c
+  bench/bench_run.c
+  bench/bench_sweep.c
+  bench/bench_pareto.c
+  bench/bench_devices.c
+)
+set_target_properties(ngrid-bench PROPERTIES
+  C_STANDARD 99
+  C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF
+)
+target_compile_definitions(ngrid-bench PRIVATE CL_TARGET_OPENCL_VERSION=120)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(ngrid-bench PRIVATE -Wall -Wextra -pedantic)
+endif()
+target_link_libraries(ngrid-bench PRIVATE ngrid OpenCL::OpenCL)
+if(UNIX)
+  target_link_libraries(ngrid-bench PRIVATE m)
+endif()
+
+install(TARGETS ngrid-bench RUNTIME DESTINATION bin)

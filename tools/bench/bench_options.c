@@ -1,0 +1,440 @@
+/* ngrid-bench: option parsing, defaults, names and the --help text. */
+#include "bench_options.h"
+
+#include <ngrid/ngrid.h>
+
+#include <errno.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define DEFAULT_STEPS 20
+#define DEFAULT_WARMUP 5
+#define DEFAULT_PARETO_PARTICLES 65536u
+#define SWEEP_MIN_LOG2 10 /* 1,024 */
+#define SWEEP_MAX_LOG2 18 /* 262,144 */
+
+struct name_value {
+    const char *name;
+    int value;
+};
+
+static const struct name_value command_names[] = {
+    {"devices", BENCH_CMD_DEVICES}, {"sweep", BENCH_CMD_SWEEP}, {"pareto", BENCH_CMD_PARETO}};
+static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
+                                                 {"ug", NGRID_METHOD_UNIFORM_GRID},
+                                                 {"brute", NGRID_METHOD_BRUTE_FORCE}};
+static const struct name_value scene_names[] = {{"paper", NGRID_SCENE_PAPER},
+                                                {"random", NGRID_SCENE_RANDOM},
+                                                {"clustered", NGRID_SCENE_CLUSTERED},
+                                                {"dam", NGRID_SCENE_DAM}};
+static const struct name_value sort_names[] = {{"full", NGRID_SORT_FULL},
+                                               {"incremental", NGRID_SORT_INCREMENTAL}};
+static const struct name_value integrator_names[] = {
+    {"euler", NGRID_INTEGRATOR_EULER},
+    {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
+    {"verlet", NGRID_INTEGRATOR_VERLET}};
+
+#define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
+
+static const char *name_of(const struct name_value *table, size_t n, int value) {
+    size_t i;
+    for (i = 0; i < n; i++)
+        if (table[i].value == value) return table[i].name;
+    return "?";
+}
+
+static int value_of(const struct name_value *table, size_t n, const char *name, int *value) {
+    size_t i;
+    for (i = 0; i < n; i++) {
+        if (strcmp(table[i].name, name) == 0) {
+            *value = table[i].value;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+const char *bench_command_name(int command) {
+    return name_of(command_names, COUNT_OF(command_names), command);
+}
+const char *bench_method_name(int method) {
+    return name_of(method_names, COUNT_OF(method_names), method);
+}
+const char *bench_scene_name(int scene) {
+    return name_of(scene_names, COUNT_OF(scene_names), scene);
+}
+const char *bench_sort_name(int sort) { return name_of(sort_names, COUNT_OF(sort_names), sort); }
+const char *bench_integrator_name(int integrator) {
+    return name_of(integrator_names, COUNT_OF(integrator_names), integrator);
+}
+
+int bench_command_lookup(const char *name) {
+    int command;
+    return value_of(command_names, COUNT_OF(command_names), name, &command) ? command : -1;
+}
+
+int bench_usage_error(const char *fmt, ...) {
+    va_list ap;
+    fputs("ngrid-bench: ", stderr);
+    va_start(ap, fmt);
+    vfprintf(stderr, fmt, ap);
+    va_end(ap);
+    fputs(" (see --help)\n", stderr);
+    return 2;
+}
+
+/* ---- Option table ------------------------------------------------------ */
+
+enum opt_id {
+    OPT_DEVICE,
+    OPT_DIMS,
+    OPT_SCENE,
+    OPT_STEPS,
+    OPT_WARMUP,
+    OPT_SEED,
+    OPT_CSV,
+    OPT_METHOD,
+    OPT_RADIUS,
+    OPT_SORT,
+    OPT_PASSES,
+    OPT_INTEGRATOR,
+    OPT_QUIET,
+    OPT_TABLE1,
+    OPT_COUNTS,
+    OPT_PARTICLES,
+    OPT_HELP,
+    OPT_VERSION
+};
+
+#define FOR_DEVICES (1u << BENCH_CMD_DEVICES)
+#define FOR_SWEEP (1u << BENCH_CMD_SWEEP)
+#define FOR_PARETO (1u << BENCH_CMD_PARETO)
+#define FOR_RUNS (FOR_SWEEP | FOR_PARETO)
+#define FOR_ALL (FOR_DEVICES | FOR_RUNS)
+
+struct opt_spec {
+    const char *name;
+    enum opt_id id;
+    int takes_value;
+    unsigned commands; /* the subcommands it applies to, one bit each */
+};
+
+/* pareto sweeps radius, sort and passes itself and runs its own methods, so
+ * those options would be silently ignored there: they are refused instead. */
+static const struct opt_spec opt_specs[] = {
+    {"--device", OPT_DEVICE, 1, FOR_RUNS},
+    {"--dims", OPT_DIMS, 1, FOR_RUNS},
+    {"--scene", OPT_SCENE, 1, FOR_RUNS},
+    {"--steps", OPT_STEPS, 1, FOR_RUNS},
+    {"--warmup", OPT_WARMUP, 1, FOR_RUNS},
+    {"--seed", OPT_SEED, 1, FOR_RUNS},
+    {"--csv", OPT_CSV, 1, FOR_ALL},
+    {"--method", OPT_METHOD, 1, FOR_SWEEP},
+    {"--radius", OPT_RADIUS, 1, FOR_SWEEP},
+    {"--sort", OPT_SORT, 1, FOR_SWEEP},
+    {"--passes", OPT_PASSES, 1, FOR_SWEEP},
+    {"--integrator", OPT_INTEGRATOR, 1, FOR_RUNS},
+    {"-q", OPT_QUIET, 0, FOR_ALL},
+    {"--quiet", OPT_QUIET, 0, FOR_ALL},
+    {"--table1", OPT_TABLE1, 0, FOR_SWEEP},
+    {"--counts", OPT_COUNTS, 1, FOR_SWEEP},
+    {"--particles", OPT_PARTICLES, 1, FOR_PARETO},
+    {"-h", OPT_HELP, 0, FOR_ALL},
+    {"--help", OPT_HELP, 0, FOR_ALL},
+    {"--version", OPT_VERSION, 0, FOR_ALL},
+};
+
+/* ---- Values ------------------------------------------------------------ */
+
+/* Parses a whole decimal integer in [lo, hi]. */
+static int parse_integer(const char *text, long long lo, long long hi, long long *out) {
+    char *end;
+    long long v;
+    if (text[0] == '\0' || text[0] == ' ' || text[0] == '+') return 0;
+    errno = 0;
+    v = strtoll(text, &end, 10);
+    if (errno != 0 || *end != '\0' || v < lo || v > hi) return 0;
+    *out = v;
+    return 1;
+}
+
+static int parse_u64(const char *text, uint64_t *out) {
+    char *end;
+    unsigned long long v;
+    if (text[0] < '0' || text[0] > '9') return 0;
+    errno = 0;
+    v = strtoull(text, &end, 10);
+    if (errno != 0 || *end != '\0') return 0;
+    *out = (uint64_t)v;
+    return 1;
+}
+
+/* The library's bounds for an integer parameter, or the given fallback when
+ * it cannot say. */
+static void int_bounds(int param, long long fallback_lo, long long fallback_hi, long long *lo,
+                       long long *hi) {
+    double l, h;
+    *lo = fallback_lo;
+    *hi = fallback_hi;
+    if (ngrid_param_bounds(param, &l, &h) == NGRID_OK && l <= h) {
+        *lo = (long long)l;
+        *hi = h < 9e18 ? (long long)h : fallback_hi;
+    }
+}
+
+static int parse_counts(const char *text, bench_options *opt) {
+    char item[32];
+    const char *p = text;
+    opt->count_count = 0;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        long long v;
+        if (opt->count_count == BENCH_MAX_COUNTS)
+            return bench_usage_error("--counts takes at most %d counts", BENCH_MAX_COUNTS);
+        if (len == 0 || len >= sizeof(item))
+            return bench_usage_error("bad --counts '%s': expected counts like 1024,4096", text);
+        memcpy(item, p, len);
+        item[len] = '\0';
+        if (!parse_integer(item, 1, NGRID_MAX_PARTICLES, &v))
+            return bench_usage_error("bad particle count '%s' in --counts: expected 1..%lu", item,
+                                     (unsigned long)NGRID_MAX_PARTICLES);
+        opt->counts[opt->count_count++] = (uint32_t)v;
+        if (!comma) return 0;
+        p = comma + 1;
+    }
+}
+
+static int parse_int_option(const char *name, const char *value, long long lo, long long hi,
+                            int *out) {
+    long long v;
+    if (!parse_integer(value, lo, hi, &v))
+        return bench_usage_error("bad %s '%s': expected an integer in %lld..%lld", name, value, lo,
+                                 hi);
+    *out = (int)v;
+    return 0;
+}
+
+static int parse_name_option(const char *name, const char *value, const struct name_value *table,
+                             size_t n, int *out) {
+    if (!value_of(table, n, value, out)) {
+        char choices[128] = "";
+        size_t i;
+        for (i = 0; i < n; i++) {
+            if (i > 0) strcat(choices, "|");
+            strcat(choices, table[i].name);
+        }
+        return bench_usage_error("bad %s '%s': expected %s", name, value, choices);
+    }
+    return 0;
+}
+
+static int set_option(const struct opt_spec *spec, const char *value, bench_options *opt) {
+    long long lo, hi, v;
+    int method;
+    switch (spec->id) {
+    case OPT_DEVICE: opt->device = value; return 0;
+    case OPT_DIMS:
+        if (strcmp(value, "2") != 0 && strcmp(value, "3") != 0)
+            return bench_usage_error("bad --dims '%s': expected 2 or 3", value);
+        opt->dims = value[0] - '0';
+        return 0;
+    case OPT_SCENE:
+        return parse_name_option(spec->name, value, scene_names, COUNT_OF(scene_names),
+                                 &opt->scene);
+    case OPT_STEPS: return parse_int_option(spec->name, value, 1, 1000000, &opt->steps);
+    case OPT_WARMUP: return parse_int_option(spec->name, value, 0, 1000000, &opt->warmup);
+    case OPT_SEED:
+        if (!parse_u64(value, &opt->seed))
+            return bench_usage_error("bad --seed '%s': expected an unsigned 64-bit integer", value);
+        return 0;
+    case OPT_CSV:
+        if (value[0] == '\0') return bench_usage_error("--csv needs a path, or - for stdout");
+        opt->csv_path = value;
+        return 0;
+    case OPT_METHOD:
+        if (strcmp(value, "both") == 0) {
+            opt->methods[0] = NGRID_METHOD_NEIGHBORHOOD_GRID;
+            opt->methods[1] = NGRID_METHOD_UNIFORM_GRID;
+            opt->method_count = 2;
+            return 0;
+        }
+        if (!value_of(method_names, COUNT_OF(method_names), value, &method))
+            return bench_usage_error("bad --method '%s': expected ng|ug|brute|both", value);
+        opt->methods[0] = method;
+        opt->method_count = 1;
+        return 0;
+    case OPT_RADIUS:
+        int_bounds(NGRID_PARAM_NG_RADIUS, 1, 8, &lo, &hi);
+        return parse_int_option(spec->name, value, lo, hi, &opt->radius);
+    case OPT_SORT:
+        return parse_name_option(spec->name, value, sort_names, COUNT_OF(sort_names), &opt->sort);
+    case OPT_PASSES:
+        int_bounds(NGRID_PARAM_SORT_PASSES, 1, 1000000, &lo, &hi);
+        return parse_int_option(spec->name, value, lo, hi, &opt->passes);
+    case OPT_INTEGRATOR:
+        return parse_name_option(spec->name, value, integrator_names, COUNT_OF(integrator_names),
+                                 &opt->integrator);
+    case OPT_QUIET: opt->quiet = 1; return 0;
+    case OPT_TABLE1: opt->table1 = 1; return 0;
+    case OPT_COUNTS: return parse_counts(value, opt);
+    case OPT_PARTICLES:
+        if (!parse_integer(value, 1, NGRID_MAX_PARTICLES, &v))
+            return bench_usage_error("bad --particles '%s': expected an integer in 1..%lu", value,
+                                     (unsigned long)NGRID_MAX_PARTICLES);
+        opt->particles = (uint32_t)v;
+        return 0;
+    case OPT_HELP:
+    case OPT_VERSION: return 0;
+    }
+    return 0;
+}
+
+static void set_defaults(bench_options *opt) {
+    int i;
+    memset(opt, 0, sizeof(*opt));
+    opt->device = NULL;
+    opt->csv_path = "-";
+    opt->dims = 3;
+    opt->scene = NGRID_SCENE_PAPER;
+    opt->steps = DEFAULT_STEPS;
+    opt->warmup = DEFAULT_WARMUP;
+    opt->seed = 1;
+    opt->methods[0] = NGRID_METHOD_NEIGHBORHOOD_GRID;
+    opt->methods[1] = NGRID_METHOD_UNIFORM_GRID;
+    opt->method_count = 2;
+    opt->radius = 2;
+    opt->sort = NGRID_SORT_FULL;
+    opt->passes = 1;
+    opt->integrator = NGRID_INTEGRATOR_EULER;
+    for (i = SWEEP_MIN_LOG2; i <= SWEEP_MAX_LOG2; i++)
+        opt->counts[opt->count_count++] = 1u << i;
+    opt->particles = DEFAULT_PARETO_PARTICLES;
+}
+
+static const struct opt_spec *find_spec(const char *name, size_t name_len) {
+    size_t i;
+    for (i = 0; i < COUNT_OF(opt_specs); i++)
+        if (strlen(opt_specs[i].name) == name_len &&
+            strncmp(opt_specs[i].name, name, name_len) == 0)
+            return &opt_specs[i];
+    return NULL;
+}
+
+int bench_options_parse(int command, int argc, char **argv, bench_options *opt) {
+    unsigned seen = 0; /* one bit per enum opt_id given */
+    int i, asked = BENCH_PARSE_RUN;
+
+    set_defaults(opt);
+    for (i = 0; i < argc; i++) {
+        const char *arg = argv[i];
+        const char *eq = strncmp(arg, "--", 2) == 0 ? strchr(arg, '=') : NULL;
+        size_t name_len = eq ? (size_t)(eq - arg) : strlen(arg);
+        const struct opt_spec *spec;
+        const char *value = NULL;
+
+        if (arg[0] != '-' || arg[1] == '\0') {
+            bench_usage_error("unexpected argument '%s'", arg);
+            return BENCH_PARSE_USAGE;
+        }
+        spec = find_spec(arg, name_len);
+        if (!spec) {
+            bench_usage_error("unknown option '%.*s'", (int)name_len, arg);
+            return BENCH_PARSE_USAGE;
+        }
+        if (spec->id == OPT_HELP) {
+            asked = BENCH_PARSE_HELP;
+            continue;
+        }
+        if (spec->id == OPT_VERSION) {
+            if (asked == BENCH_PARSE_RUN) asked = BENCH_PARSE_VERSION;
+            continue;
+        }
+        if (!(spec->commands & (1u << command))) {
+            bench_usage_error("%s does not apply to '%s'", spec->name, bench_command_name(command));
+            return BENCH_PARSE_USAGE;
+        }
+        if (spec->takes_value) {
+            if (eq) {
+                value = eq + 1;
+            } else if (i + 1 < argc) {
+                value = argv[++i];
+            } else {
+                bench_usage_error("%s needs a value", spec->name);
+                return BENCH_PARSE_USAGE;
+            }
+        } else if (eq) {
+            bench_usage_error("%s takes no value", spec->name);
+            return BENCH_PARSE_USAGE;
+        }
+        if (set_option(spec, value, opt) != 0) return BENCH_PARSE_USAGE;
+        seen |= 1u << spec->id;
+    }
+    if (asked != BENCH_PARSE_RUN) return asked;
+    if (opt->table1 && (seen & (1u << OPT_METHOD))) {
+        bench_usage_error("--table1 always runs both ug and ng; drop --method");
+        return BENCH_PARSE_USAGE;
+    }
+    return BENCH_PARSE_RUN;
+}
+
+void bench_print_help(void) {
+    printf("Usage: ngrid-bench COMMAND [OPTIONS]\n"
+           "\n"
+           "Benchmarks the ngrid library (neighborhood grid against the uniform grid) and writes\n"
+           "CSV; progress and messages go to stderr. Exit 0 on success, 1 on a run failure\n"
+           "(or when no row at all could be produced), 2 on a usage error.\n"
+           "\n"
+           "Commands:\n"
+           "  devices   list the OpenCL devices (index, platform, device, type, compute units,\n"
+           "            global memory)\n"
+           "  sweep     step time and accuracy over particle counts, one row per (method, count)\n"
+           "  pareto    step time against error at one count: radius 1..6 x {full, incremental\n"
+           "            passes 1, incremental passes 2}, plus the exact uniform grid as reference\n"
+           "\n"
+           "Common options (sweep, pareto):\n"
+           "  --device SPEC       device index, or a case-insensitive part of its platform or\n"
+           "                      device name (default: $NGRID_DEVICE, else the first GPU,\n"
+           "                      else the first device; see 'ngrid-bench devices')\n"
+           "  --dims 2|3          dimensions (default 3)\n"
+           "  --scene NAME        paper|random|clustered|dam (default paper)\n"
+           "  --steps N           timed steps per row, each waited for (default %d)\n"
+           "  --warmup N          untimed steps before them (default %d)\n"
+           "  --seed N            scene seed (default 1)\n"
+           "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's)\n"
+           "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
+           "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
+           "  -h, --help          this text\n"
+           "  --version           bench and library versions\n"
+           "\n"
+           "sweep options:\n"
+           "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
+           "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
+           "  --radius R          neighborhood-grid radius r, 1..8 (default 2, the library's;\n"
+           "                      the paper's Table 1 used 4)\n"
+           "  --sort S            full|incremental (default full, the paper's)\n"
+           "  --passes K          odd-even passes per axis per step with --sort incremental\n"
+           "                      (default 1)\n"
+           "  --table1            write the paper's Table 1 instead: particles,uniform_grid_ms,\n"
+           "                      neighborhood_grid_ms,speedup,contact_recall (runs ug and ng)\n"
+           "\n"
+           "pareto options:\n"
+           "  --particles N       particle count (default 65536)\n"
+           "  pareto sets method, radius, sort and passes itself, so --method, --radius,\n"
+           "  --sort and --passes are refused; its columns are sweep's plus\n"
+           "  energy_drift,max_penetration.\n"
+           "\n"
+           "Times are wall ms per step with the queue drained (median and min over the timed\n"
+           "steps) and device phase medians. Recall and force error are measured against the\n"
+           "exact method at the end of the timed steps. A method or metric this library build\n"
+           "does not support is reported on stderr; its rows are left out, its fields empty.\n"
+           "\n"
+           "Examples:\n"
+           "  ngrid-bench devices\n"
+           "  ngrid-bench sweep --csv sweep.csv\n"
+           "  ngrid-bench sweep --table1 --radius 4     # the paper's Table 1 setting\n"
+           "  ngrid-bench pareto --particles 65536 --csv pareto.csv\n",
+           DEFAULT_STEPS, DEFAULT_WARMUP);
+}

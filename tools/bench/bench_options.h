@@ -1,0 +1,63 @@
+/* ngrid-bench: command line options (see BENCH.md for the contract). */
+#ifndef NGRID_BENCH_OPTIONS_H
+#define NGRID_BENCH_OPTIONS_H
+
+#include <stdint.h>
+
+/* Subcommands. */
+#define BENCH_CMD_DEVICES 0
+#define BENCH_CMD_SWEEP 1
+#define BENCH_CMD_PARETO 2
+
+/* What bench_options_parse found: run, or answer --help / --version, or stop
+ * on a usage error (already reported on stderr). */
+#define BENCH_PARSE_RUN 0
+#define BENCH_PARSE_HELP 1
+#define BENCH_PARSE_VERSION 2
+#define BENCH_PARSE_USAGE 3
+
+#define BENCH_MAX_COUNTS 64
+#define BENCH_MAX_METHODS 3
+
+typedef struct bench_options {
+    const char *device;   /* --device; NULL: the library's default choice */
+    const char *csv_path; /* --csv; "-" is stdout */
+    int dims;
+    int scene;  /* NGRID_SCENE_* */
+    int steps;  /* timed steps per row */
+    int warmup; /* untimed steps before them */
+    uint64_t seed;
+    int methods[BENCH_MAX_METHODS]; /* NGRID_METHOD_*, in run order */
+    int method_count;
+    int radius;     /* NGRID_PARAM_NG_RADIUS */
+    int sort;       /* NGRID_SORT_* */
+    int passes;     /* NGRID_PARAM_SORT_PASSES */
+    int integrator; /* NGRID_INTEGRATOR_* */
+    int quiet;
+    int table1;                        /* sweep --table1 */
+    uint32_t counts[BENCH_MAX_COUNTS]; /* sweep particle counts */
+    int count_count;
+    uint32_t particles; /* pareto --particles */
+} bench_options;
+
+/* Fills opt with the defaults of `command`, then parses argv[0..argc-1] (the
+ * arguments after the subcommand). Returns BENCH_PARSE_*. */
+int bench_options_parse(int command, int argc, char **argv, bench_options *opt);
+
+/* Prints "ngrid-bench: <reason> (see --help)" on stderr; returns exit code 2. */
+int bench_usage_error(const char *fmt, ...);
+
+/* The CLI names of the enum values; "?" for a value without one. */
+const char *bench_command_name(int command);
+const char *bench_method_name(int method);
+const char *bench_scene_name(int scene);
+const char *bench_sort_name(int sort);
+const char *bench_integrator_name(int integrator);
+
+/* BENCH_CMD_* of a subcommand name, or -1. */
+int bench_command_lookup(const char *name);
+
+/* The --help text. */
+void bench_print_help(void);
+
+#endif /* NGRID_BENCH_OPTIONS_H */
