@@ -171,7 +171,7 @@ typedef struct ngrid_sim ngrid_sim;
 
 /* Creates a simulation of particle_count (1..NGRID_MAX_PARTICLES) particles in
  * dims (2 or 3) dimensions, with every parameter at its default and the
- * particles at rest at the box centre until a scene or state is loaded.
+ * NGRID_SCENE_PAPER scene of seed 0 loaded.
  * *out is NULL on failure; the reason is in ngrid_context_errmsg(ctx).
  * Errors: INVALID_ARG, OUT_OF_MEMORY, BUILD, OPENCL. */
 NGRID_API int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
