@@ -158,11 +158,10 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
                 for (uint j = cell_start[cell]; j < end; j++) {
                     if (j == i) continue;
                     float4 q = pos[j];
-                    float4 rel_pos = dims_mask(q - p);
-                    float dist = sqrt(dot_dims(rel_pos, rel_pos));
-                    if (dist < collide_dist) {
-                        sum += pair_impulse(rel_pos, dist, dims_mask(vel[j] - v), collide_dist,
-                                            P.attraction, id, record_id(q), P);
+                    float4 rel_pos = dims_mask(q - p), n;
+                    float dist;
+                    if (shape_contact(rel_pos, collide_dist, id, record_id(q), &n, &dist, P)) {
+                        sum += pair_push(n, dist, rel_pos, dims_mask(vel[j] - v), collide_dist, P);
                         touching++;
                         deepest = max(deepest, collide_dist - dist);
                     }
@@ -194,11 +193,11 @@ __kernel void ngrid_brute_collide(__global const float4 *pos, __global const flo
         barrier(CLK_LOCAL_MEM_FENCE);
         for (uint t = 0; t < lsz; t++) {
             float4 q = tile[t];
-            float4 rel_pos = dims_mask(q - p);
-            float dist = sqrt(dot_dims(rel_pos, rel_pos));
-            if (active && base + t != i && dist < collide_dist) {
-                sum += pair_impulse(rel_pos, dist, dims_mask(vel[base + t] - v), collide_dist,
-                                    P.attraction, id, record_id(q), P);
+            float4 rel_pos = dims_mask(q - p), n;
+            float dist;
+            if (active && base + t != i &&
+                shape_contact(rel_pos, collide_dist, id, record_id(q), &n, &dist, P)) {
+                sum += pair_push(n, dist, rel_pos, dims_mask(vel[base + t] - v), collide_dist, P);
                 touching++;
                 deepest = max(deepest, collide_dist - dist);
             }

@@ -43,11 +43,10 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
                 float4 q = pos[j];
                 uint other = record_id(q);
                 if (other >= P.particle_count) continue;
-                float4 rel_pos = dims_mask(q - p);
-                float dist = sqrt(dot_dims(rel_pos, rel_pos));
-                if (dist < collide_dist) {
-                    sum += pair_impulse(rel_pos, dist, dims_mask(vel[j] - v), collide_dist,
-                                        P.attraction, id, other, P);
+                float4 rel_pos = dims_mask(q - p), n;
+                float dist;
+                if (shape_contact(rel_pos, collide_dist, id, other, &n, &dist, P)) {
+                    sum += pair_push(n, dist, rel_pos, dims_mask(vel[j] - v), collide_dist, P);
                     touching++;
                 }
             }

@@ -121,3 +121,45 @@ __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint a
         vel[cb] = va;
     }
 }
+
+/* The incremental sort: `passes` odd-even transposition passes (even pairs,
+ * then odd pairs) over each line, a work-item per line, swapping records in
+ * place. flags[0] says whether the lattice may be out of order (a pass
+ * swapped something, or a particle moved, since the last clean pass); when
+ * it is not, the kernel does no work. flags[1] collects swaps. */
+__kernel void ngrid_oddeven_lines(__global float4 *pos, __global float4 *vel, uint axis,
+                                  uint line_len, uint stride, uint line_count, uint passes,
+                                  __global uint *flags) {
+    uint line = get_global_id(0);
+    if (line >= line_count || !flags[0]) return;
+    uint base = line_base(line, line_len, stride);
+    int any = 0;
+    for (uint pass = 0; pass < passes; pass++) {
+        for (uint parity = 0; parity < 2; parity++) {
+            for (uint a = parity; a + 1 < line_len; a += 2) {
+                uint ca = base + a * stride, cb = ca + stride;
+                float4 pa = pos[ca], pb = pos[cb];
+                if (sort_key(pa, axis) > sort_key(pb, axis)) {
+                    float4 va = vel[ca];
+                    pos[ca] = pb;
+                    pos[cb] = pa;
+                    vel[ca] = vel[cb];
+                    vel[cb] = va;
+                    any = 1;
+                }
+            }
+        }
+    }
+    if (any && !flags[1]) flags[1] = 1u;
+}
+
+/* Before a step's incremental passes: the lattice may be out of order if the
+ * last passes swapped anything or a particle has moved since (flags[1],
+ * flags[2], the latter set by the integration); flags[0] carries that to
+ * the passes, and the others restart. */
+__kernel void ngrid_sort_flags_begin(__global uint *flags) {
+    if (get_global_id(0) != 0) return;
+    flags[0] = flags[1] | flags[2];
+    flags[1] = 0u;
+    flags[2] = 0u;
+}

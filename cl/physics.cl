@@ -1,7 +1,12 @@
-/* Shared by every kernel file: the particle record, the DEM contact force,
- * the collider, the integrator and the walls (the NVIDIA particles sample's
- * physics). Prepended to the other sources; build options set NG_DIMS and
- * NG_RADIUS. */
+/* Shared by every kernel file: the particle record, the contact model (both
+ * shapes), the collider, the integrators and the walls. Prepended to the
+ * other sources.
+ *
+ * Build options: NG_DIMS (2 or 3) always. With NG_SPECIALIZED, every feature
+ * is a compile-time constant NG_FEAT_* (and NG_INTEGRATOR, NG_SHAPE), so a
+ * scene pays only for the terms it uses; without it (NGRID_PARAM_SPECIALIZE
+ * = 0) the same code tests the run-time values instead. Both paths execute
+ * the same arithmetic, so they give the same bits. */
 
 /* Bitwise-reproducible arithmetic: no fused multiply-add contraction. */
 #pragma OPENCL FP_CONTRACT OFF
@@ -25,11 +30,40 @@ typedef struct ngrid_physics {
     float box_min;
     float box_max;
     float max_speed;
+    float kick;        /* velocity update scale: 0.5 on VERLET's first step, else 1 */
     uint particle_count;
+    uint walls;        /* 0: open box */
+    uint integrator;   /* NGRID_INTEGRATOR_* */
+    uint shape;        /* NGRID_SHAPE_* */
+    uint track_motion; /* integrate flags any particle that moved */
 } ngrid_physics;
 
+#define INTEGRATOR_EULER 1
+#define SHAPE_BOX 2
+
+#ifdef NG_SPECIALIZED
+#define FEATURE(name, runtime) (NG_FEAT_##name)
+#define INTEGRATOR(P) (NG_INTEGRATOR)
+#define SHAPE(P) (NG_SHAPE)
+#else
+#define FEATURE(name, runtime) (runtime)
+#define INTEGRATOR(P) ((P).integrator)
+#define SHAPE(P) ((P).shape)
+#endif
+
+#define HAS_GRAVITY(P) \
+    FEATURE(GRAVITY, (P).gravity[0] != 0.0f || (P).gravity[1] != 0.0f || (P).gravity[2] != 0.0f)
+#define HAS_WALLS(P) FEATURE(WALLS, (P).walls != 0u)
+#define HAS_COLLIDER(P) FEATURE(COLLIDER, (P).collider[3] > 0.0f)
+#define HAS_DAMPING(P) FEATURE(DAMPING, (P).damping != 0.0f)
+#define HAS_SHEAR(P) FEATURE(SHEAR, (P).shear != 0.0f)
+#define HAS_ATTRACTION(P) FEATURE(ATTRACTION, (P).attraction != 0.0f)
+#define HAS_GLOBAL_DAMPING(P) FEATURE(GLOBAL_DAMPING, (P).global_damping != 1.0f)
+#define HAS_MAX_SPEED(P) FEATURE(MAX_SPEED, (P).max_speed > 0.0f)
+#define TRACKS_MOTION(P) FEATURE(TRACK_MOTION, (P).track_motion != 0u)
+
 /* A record's w component holds the particle id's bits; ids past the particle
- * count mark the lattice's empty cells (sentinels). */
+ * count mark the lattice's empty cells (sentinels, at +inf). */
 inline uint record_id(float4 pos) { return as_uint(pos.w); }
 
 inline float4 dims_mask(float4 v) {
@@ -49,7 +83,7 @@ inline float dot_dims(float4 a, float4 b) {
 }
 
 /* A deterministic unit direction for coincident particles, antisymmetric in
- * the pair so the two impulses stay equal and opposite. */
+ * the pair so the two pushes stay equal and opposite. */
 inline float4 coincident_direction(uint id_a, uint id_b) {
     uint lo = min(id_a, id_b), hi = max(id_a, id_b);
     uint h = lo * 0x9E3779B1u ^ (hi + 0x7F4A7C15u) * 0x85EBCA77u;
@@ -63,49 +97,98 @@ inline float4 coincident_direction(uint id_a, uint id_b) {
     return id_a < id_b ? d : -d;
 }
 
-/* The sample's collideSpheres for two touching particles: the impulse on A
- * from B (rel_pos = pB - pA at distance dist, rel_vel = vB - vA) from the
- * DEM spring, damping, shear and attraction terms. */
-inline float4 pair_impulse(float4 rel_pos, float dist, float4 rel_vel, float collide_dist,
-                           float attraction, uint id_a, uint id_b, ngrid_physics P) {
-    float4 n = dist > 0.0f ? rel_pos / dist : coincident_direction(id_a, id_b);
-    float4 tan_vel = rel_vel - dot_dims(rel_vel, n) * n;
+/* Narrow phase. rel_pos = pB - pA. Spheres (circles): touching when the
+ * distance is below collide_dist, normal along rel_pos. Axis-aligned boxes
+ * of half-size R: touching when they overlap on every axis, normal along
+ * the axis of least overlap; *dist is then the separation on that axis. */
+inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_b, float4 *n,
+                         float *dist, ngrid_physics P) {
+    if (SHAPE(P) == SHAPE_BOX) {
+        float4 gap = fabs(rel_pos);
+        int touching = gap.x < collide_dist && gap.y < collide_dist;
+#if NG_DIMS == 3
+        touching = touching && gap.z < collide_dist;
+#endif
+        if (!touching) return 0;
+        /* Least overlap = largest separation on one axis (ties: lowest axis). */
+        int axis = gap.y > gap.x ? 1 : 0;
+#if NG_DIMS == 3
+        if (gap.z > (axis == 1 ? gap.y : gap.x)) axis = 2;
+#endif
+        float along = axis == 0 ? rel_pos.x : (axis == 1 ? rel_pos.y : rel_pos.z);
+        float4 coincident = coincident_direction(id_a, id_b);
+        float sign = along > 0.0f ? 1.0f : (along < 0.0f ? -1.0f : (coincident.x >= 0.0f ? 1.0f : -1.0f));
+        *n = (float4)(axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f, 0.0f);
+        *dist = fabs(along);
+        return 1;
+    }
+    float d = sqrt(dot_dims(rel_pos, rel_pos));
+    if (!(d < collide_dist)) return 0;
+    *n = d > 0.0f ? rel_pos / d : coincident_direction(id_a, id_b);
+    *dist = d;
+    return 1;
+}
+
+/* The NVIDIA sample's collideSpheres terms for a touching pair: spring,
+ * damping, shear, attraction (rel_vel = vB - vA). EULER adds the result to
+ * the velocity as is (an impulse); the physical integrators treat it as an
+ * acceleration and scale it by the time step. */
+inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel,
+                        float collide_dist, ngrid_physics P) {
     float4 f = -P.spring * (collide_dist - dist) * n;
-    f += P.damping * rel_vel;
-    f += P.shear * tan_vel;
-    f += attraction * rel_pos;
+    if (HAS_DAMPING(P)) f += P.damping * rel_vel;
+    if (HAS_SHEAR(P)) f += P.shear * (rel_vel - dot_dims(rel_vel, n) * n);
+    if (HAS_ATTRACTION(P)) f += P.attraction * rel_pos;
     return f;
 }
 
-/* One particle's step after the gather: collider, gravity, damping, the
- * sample's explicit Euler, the speed clamp and the walls. */
-inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 impulse,
-                               uint id, ngrid_physics P) {
-    float4 p = *pos, v = dims_mask(vel_before + impulse);
-    float4 collider = (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f);
-    float4 to_collider = dims_mask(collider - p);
-    float collider_dist = sqrt(dot_dims(to_collider, to_collider));
-    float reach = P.radius + P.collider[3];
-    if (collider_dist < reach)
-        v += pair_impulse(to_collider, collider_dist, dims_mask(-vel_before), reach,
-                          P.attraction, id, 0xFFFFFFFFu, P);
-    float4 g = (float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f);
-    v += dims_mask(g) * P.time_step;
-    v *= P.global_damping;
-    if (P.max_speed > 0.0f) {
+/* One particle's step after the gather: collider, gravity, global damping,
+ * the integrator, the speed clamp and the walls. `push` is the sum of its
+ * contact terms, vel_before its velocity when they were computed. Sets
+ * *moved when the particle changed position and motion is tracked. */
+inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 push,
+                               uint id, ngrid_physics P, __global uint *moved) {
+    float4 p = *pos, v = dims_mask(vel_before);
+    if (HAS_COLLIDER(P)) {
+        float4 centre = (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f);
+        float4 to_collider = dims_mask(centre - p), n;
+        float reach = P.radius + P.collider[3], dist;
+        if (shape_contact(to_collider, reach, id, 0xFFFFFFFFu, &n, &dist, P))
+            push += pair_push(n, dist, to_collider, -v, reach, P);
+    }
+    /* EULER: pushes are impulses (the sample); otherwise accelerations. */
+    float scale = INTEGRATOR(P) == INTEGRATOR_EULER ? P.kick : P.time_step * P.kick;
+    v += dims_mask(push) * scale;
+    if (HAS_GRAVITY(P)) {
+        float4 g = (float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f);
+        v += dims_mask(g) * (P.time_step * P.kick);
+    }
+    if (HAS_GLOBAL_DAMPING(P)) v *= P.global_damping;
+    if (HAS_MAX_SPEED(P)) {
         float speed = sqrt(dot_dims(v, v));
         if (speed > P.max_speed) v *= P.max_speed / speed;
     }
+    float4 before = p;
     p += dims_mask(v) * P.time_step;
-    float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
-    if (p.x > hi) { p.x = hi; v.x *= P.boundary_damping; }
-    if (p.x < lo) { p.x = lo; v.x *= P.boundary_damping; }
-    if (p.y > hi) { p.y = hi; v.y *= P.boundary_damping; }
-    if (p.y < lo) { p.y = lo; v.y *= P.boundary_damping; }
+    if (HAS_WALLS(P)) {
+        float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
+        /* fmin/fmax also pull a non-finite coordinate back onto a wall. */
+        if (!(p.x <= hi)) { p.x = hi; v.x *= P.boundary_damping; }
+        if (!(p.x >= lo)) { p.x = lo; v.x *= P.boundary_damping; }
+        if (!(p.y <= hi)) { p.y = hi; v.y *= P.boundary_damping; }
+        if (!(p.y >= lo)) { p.y = lo; v.y *= P.boundary_damping; }
 #if NG_DIMS == 3
-    if (p.z > hi) { p.z = hi; v.z *= P.boundary_damping; }
-    if (p.z < lo) { p.z = lo; v.z *= P.boundary_damping; }
+        if (!(p.z <= hi)) { p.z = hi; v.z *= P.boundary_damping; }
+        if (!(p.z >= lo)) { p.z = lo; v.z *= P.boundary_damping; }
 #endif
+    }
+    if (TRACKS_MOTION(P)) {
+        int changed = p.x != before.x || p.y != before.y;
+#if NG_DIMS == 3
+        changed = changed || p.z != before.z;
+#endif
+        if (changed && !*moved) *moved = 1u;
+    }
     p.w = as_float(id);
     v.w = 0.0f;
     *pos = p;
@@ -161,16 +244,17 @@ __kernel void ngrid_extract(__global const float4 *pos, __global const float4 *v
 #endif
 }
 
-/* Integration over the lattice: impulse from the gather, velocity from before it. */
+/* Integration over the records: pushes from the gather, velocity from before it. */
 __kernel void ngrid_integrate(__global float4 *pos, __global float4 *vel,
-                              __global const float4 *impulse, uint cells, ngrid_physics P) {
+                              __global const float4 *push, __global uint *sort_flags,
+                              uint cells, ngrid_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 p = pos[c];
     uint id = record_id(p);
     if (id >= P.particle_count) return;
     float4 v;
-    integrate_particle(&p, &v, vel[c], impulse[c], id, P);
+    integrate_particle(&p, &v, vel[c], push[c], id, P, sort_flags + 2);
     pos[c] = p;
     vel[c] = v;
 }

@@ -9,7 +9,7 @@
 #include "ngrid/ngrid.h"
 
 #define NGRIDI_ERRMSG_CAP 16384
-#define NGRIDI_PROGRAM_CACHE_CAP 32
+#define NGRIDI_PROGRAM_CACHE_CAP 64
 #define NGRIDI_OPTIONS_CAP 512
 #define NGRIDI_PHASES 4 /* NGRID_PHASE_ORGANIZE..TOTAL */
 
@@ -29,7 +29,12 @@ typedef struct ngridi_physics {
     float box_min;
     float box_max;
     float max_speed;
+    float kick; /* velocity update scale: 0.5 on VERLET's first step, else 1 */
     uint32_t particle_count;
+    uint32_t walls;
+    uint32_t integrator;
+    uint32_t shape;
+    uint32_t track_motion;
 } ngridi_physics;
 
 /* The kernels of one program variant; created once with the program. */
@@ -39,6 +44,8 @@ typedef struct ngridi_kernels {
     cl_kernel sort_lines;     /* bitonic sort of whole lattice lines, a work-group each */
     cl_kernel sort_lines_serial; /* the same, a work-item each (CPUs) */
     cl_kernel sort_step;      /* one global bitonic compare-exchange stage */
+    cl_kernel oddeven_lines;  /* incremental sort: odd-even passes per line */
+    cl_kernel sort_flags_begin;
     cl_kernel gather;         /* extended Moore gather + collide */
     cl_kernel integrate;      /* external forces, integrator, walls */
     cl_kernel hash;           /* uniform grid: cell per record */
@@ -76,7 +83,7 @@ typedef struct ngridi_hash_buffers {
 
 /* Scratch of ngrid_sim_measure: a copy of the state to run searches on. */
 typedef struct ngridi_probe_buffers {
-    cl_mem pos[2], vel[2], force, counts;
+    cl_mem pos[2], vel[2], force, counts, sort_flags;
     cl_mem by_id[2]; /* impulses in id order: the method's, the exact one's */
     cl_mem values, partials;
 } ngridi_probe_buffers;
@@ -104,7 +111,7 @@ struct ngrid_context {
 };
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
-enum { NGRIDI_IPARAMS = 7 };
+enum { NGRIDI_IPARAMS = 8 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 18 };
 
@@ -127,6 +134,9 @@ struct ngrid_sim {
     uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
     int sort_path;          /* test hook: NGRIDI_SORT_PATH_* */
     cl_mem sort_changed;    /* one uint: set by a sort pass that moved anything */
+    cl_mem sort_flags;      /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
+    int lattice_valid;      /* records are in lattice order (not after the uniform grid) */
+    int verlet_started;     /* VERLET's opening half kick is done */
     int sort_rounds;        /* rounds the last sort_until_sorted took */
 
     ngridi_hash_buffers hash;
@@ -196,6 +206,8 @@ int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
 /* Lattice shape for n particles: powers of two, product the smallest power of
  * two >= n, split as evenly as possible with x getting the surplus. */
 void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
+/* Organizes the lattice for the gather as NGRID_PARAM_SORT says. */
+int ngridi_ng_organize(ngrid_sim *sim);
 /* One round of the full sort: every line of every axis sorted completely
  * (bitonic), filing events under phase. Sorting one axis can break the order
  * of another, so one round leaves the lattice nearly, not always, sorted. */

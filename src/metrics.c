@@ -35,6 +35,7 @@ static int probe_reserve(ngrid_sim *sim) {
         status = reserve(ctx, per_record[i], records);
     if (status == NGRID_OK)
         status = reserve(ctx, &b->counts, (size_t)sim->particle_count * sizeof(cl_uint));
+    if (status == NGRID_OK) status = reserve(ctx, &b->sort_flags, 3 * sizeof(cl_uint));
     if (status == NGRID_OK) status = reserve(ctx, &b->by_id[0], by_id);
     if (status == NGRID_OK) status = reserve(ctx, &b->by_id[1], by_id);
     if (status == NGRID_OK) status = reserve(ctx, &b->values, values * sizeof(cl_float));
@@ -46,7 +47,8 @@ static int probe_reserve(ngrid_sim *sim) {
 void ngridi_probe_release(ngrid_sim *sim) {
     ngridi_probe_buffers *b = &sim->probe;
     cl_mem *all[] = {&b->pos[0],   &b->pos[1],   &b->vel[0],  &b->vel[1],    &b->force,
-                     &b->counts,   &b->by_id[0], &b->by_id[1], &b->values,   &b->partials};
+                     &b->counts,   &b->by_id[0], &b->by_id[1], &b->values,   &b->partials,
+                     &b->sort_flags};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;
@@ -99,7 +101,10 @@ static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_
                                        NULL, NULL));
     NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->vel[sim->cur], b->vel[0], 0, 0, bytes, 0,
                                        NULL, NULL));
+    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->sort_flags, b->sort_flags, 0, 0,
+                                       3 * sizeof(cl_uint), 0, NULL, NULL));
     ngrid_sim saved = *sim;
+    sim->sort_flags = b->sort_flags;
     sim->pos[0] = b->pos[0];
     sim->pos[1] = b->pos[1];
     sim->vel[0] = b->vel[0];
@@ -135,6 +140,8 @@ static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_
     sim->cur = saved.cur;
     sim->force = saved.force;
     sim->counts = saved.counts;
+    sim->sort_flags = saved.sort_flags;
+    sim->lattice_valid = saved.lattice_valid;
     return status;
 }
 

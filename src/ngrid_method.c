@@ -1,5 +1,6 @@
 /* The neighborhood grid: lattice shape, the full per-axis sort, the gather. */
 #include <stdio.h>
+#include <string.h>
 #include <stdlib.h>
 
 #include "internal.h"
@@ -18,13 +19,33 @@ void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]) {
     }
 }
 
+/* Appends to buf (NUL-terminated, cap bytes). */
+static void append(char *buf, size_t cap, const char *fmt, int value) {
+    size_t used = strlen(buf);
+    if (used < cap) snprintf(buf + used, cap - used, fmt, value);
+}
+
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
-    /* SPECIALIZE=0 keeps the window radius a run-time argument. */
-    if (iparam[NGRID_PARAM_SPECIALIZE - 100])
-        snprintf(buf, cap, "-DNG_DIMS=%u -DNG_RADIUS=%d", sim->dims,
-                 (int)iparam[NGRID_PARAM_NG_RADIUS - 100]);
-    else
-        snprintf(buf, cap, "-DNG_DIMS=%u", sim->dims);
+    snprintf(buf, cap, "-DNG_DIMS=%u", sim->dims);
+    if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
+    const double *f = sim->fparam;
+#define FP(name) f[NGRID_PARAM_##name - 200]
+#define IP(name) iparam[NGRID_PARAM_##name - 100]
+    int gravity = FP(GRAVITY_X) != 0 || FP(GRAVITY_Y) != 0 || (sim->dims == 3 && FP(GRAVITY_Z) != 0);
+    append(buf, cap, " -DNG_SPECIALIZED -DNG_RADIUS=%d", (int)IP(NG_RADIUS));
+    append(buf, cap, " -DNG_INTEGRATOR=%d", (int)IP(INTEGRATOR));
+    append(buf, cap, " -DNG_SHAPE=%d", (int)IP(SHAPE));
+    append(buf, cap, " -DNG_FEAT_GRAVITY=%d", gravity);
+    append(buf, cap, " -DNG_FEAT_WALLS=%d", IP(WALLS) != 0);
+    append(buf, cap, " -DNG_FEAT_COLLIDER=%d", FP(COLLIDER_RADIUS) > 0);
+    append(buf, cap, " -DNG_FEAT_DAMPING=%d", FP(DAMPING) != 0);
+    append(buf, cap, " -DNG_FEAT_SHEAR=%d", FP(SHEAR) != 0);
+    append(buf, cap, " -DNG_FEAT_ATTRACTION=%d", FP(ATTRACTION) != 0);
+    append(buf, cap, " -DNG_FEAT_GLOBAL_DAMPING=%d", FP(GLOBAL_DAMPING) != 1);
+    append(buf, cap, " -DNG_FEAT_MAX_SPEED=%d", FP(MAX_SPEED) > 0);
+    append(buf, cap, " -DNG_FEAT_TRACK_MOTION=%d", IP(SORT) == NGRID_SORT_INCREMENTAL);
+#undef FP
+#undef IP
 }
 
 static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
@@ -148,6 +169,45 @@ int ngridi_ng_full_sort(ngrid_sim *sim, int phase) {
     return NGRID_OK;
 }
 
+/* SORT_PASSES odd-even passes per axis, each axis skipped on the device when
+ * nothing can be out of order (see cl/ngrid_sort.cl). */
+static int incremental_sort(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    const ngridi_kernels *k = sim->kernels;
+    NGRIDI_CL(ctx, clSetKernelArg(k->sort_flags_begin, 0, sizeof(cl_mem), &sim->sort_flags));
+    int status = ngridi_enqueue(sim, k->sort_flags_begin, 1, 0, NGRID_PHASE_ORGANIZE);
+    cl_uint stride = 1, passes = (cl_uint)sim->iparam[NGRID_PARAM_SORT_PASSES - 100];
+    for (uint32_t axis = 0; axis < sim->dims && status == NGRID_OK; axis++) {
+        cl_uint a = axis, len = sim->lattice[axis], lines = sim->cells / len;
+        if (len >= 2) {
+            cl_kernel o = k->oddeven_lines;
+            cl_int err = clSetKernelArg(o, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+            err |= clSetKernelArg(o, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+            err |= clSetKernelArg(o, 2, sizeof a, &a);
+            err |= clSetKernelArg(o, 3, sizeof len, &len);
+            err |= clSetKernelArg(o, 4, sizeof stride, &stride);
+            err |= clSetKernelArg(o, 5, sizeof lines, &lines);
+            err |= clSetKernelArg(o, 6, sizeof passes, &passes);
+            err |= clSetKernelArg(o, 7, sizeof(cl_mem), &sim->sort_flags);
+            NGRIDI_CL(ctx, err);
+            status = ngridi_enqueue(sim, o, lines, 0, NGRID_PHASE_ORGANIZE);
+        }
+        stride *= len;
+    }
+    return status;
+}
+
+int ngridi_ng_organize(ngrid_sim *sim) {
+    /* The uniform grid leaves the records in cell order: start over. */
+    if (!sim->lattice_valid) {
+        int status = ngridi_ng_sort_until_sorted(sim);
+        if (status != NGRID_OK) return status;
+    }
+    if (sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL)
+        return incremental_sort(sim);
+    return ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
+}
+
 int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     for (int round = 0; round < NGRIDI_MAX_SORT_ROUNDS; round++) {
@@ -159,8 +219,13 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
         NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->sort_changed, CL_TRUE, 0,
                                            sizeof changed, &changed, 0, NULL, NULL));
         sim->sort_rounds = round + 1;
-        if (!changed) return NGRID_OK;
+        if (!changed) break;
     }
+    /* Sorted and at rest since: the incremental passes have nothing to do. */
+    cl_uint clean[3] = {0, 0, 0};
+    NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->sort_flags, CL_TRUE, 0, sizeof clean,
+                                        clean, 0, NULL, NULL));
+    sim->lattice_valid = 1;
     return NGRID_OK;
 }
 

@@ -1,4 +1,4 @@
-/* The parameter table: kinds, bounds, defaults, and what this build supports. */
+/* The parameter table: kinds, bounds and defaults. */
 #include <math.h>
 #include <stddef.h>
 
@@ -22,6 +22,7 @@ static const param_info PARAMS[] = {
      NGRID_INTEGRATOR_EULER},
     {NGRID_PARAM_SHAPE, "SHAPE", 1, 1, 2, NGRID_SHAPE_SPHERE, NGRID_SHAPE_SPHERE},
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 0, 1, 1, 1},
+    {NGRID_PARAM_WALLS, "WALLS", 1, 0, 1, 1, 1},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 1e-6, 10, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1e-6, 1, 1.0 / 64, 1.0 / 512},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0, 100, 0.5, 0.5},
@@ -77,17 +78,6 @@ void ngridi_param_defaults(uint32_t dims, int64_t *iparam, double *fparam) {
     }
 }
 
-/* Values whose feature this build does not have yet: the reason, or NULL. */
-static const char *unsupported_reason(int param, double value) {
-    if (param == NGRID_PARAM_SORT && value == NGRID_SORT_INCREMENTAL)
-        return "the incremental sort is not built yet";
-    if (param == NGRID_PARAM_INTEGRATOR && value != NGRID_INTEGRATOR_EULER)
-        return "only the EULER integrator is built so far";
-    if (param == NGRID_PARAM_SHAPE && value == NGRID_SHAPE_BOX)
-        return "the box shape is not built yet";
-    return NULL;
-}
-
 int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) {
     const param_info *info = find_param(param);
     NGRIDI_FAIL_IF(ctx, !info, NGRID_ERR_INVALID_ARG, "unknown parameter %d", param);
@@ -97,8 +87,5 @@ int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) 
     NGRIDI_FAIL_IF(ctx, isnan(value) || value < info->lo || value > info->hi,
                    NGRID_ERR_INVALID_ARG, "parameter %s = %g is outside [%g, %g]", info->name,
                    value, info->lo, info->hi);
-    const char *reason = unsupported_reason(param, value);
-    NGRIDI_FAIL_IF(ctx, reason, NGRID_ERR_UNSUPPORTED, "parameter %s = %g: %s", info->name,
-                   value, reason);
     return NGRID_OK;
 }

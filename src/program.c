@@ -99,6 +99,8 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
     } table[] = {{"ngrid_place", &k->place},           {"ngrid_extract", &k->extract},
                  {"ngrid_sort_lines", &k->sort_lines}, {"ngrid_sort_step", &k->sort_step},
                  {"ngrid_sort_lines_serial", &k->sort_lines_serial},
+                 {"ngrid_oddeven_lines", &k->oddeven_lines},
+                 {"ngrid_sort_flags_begin", &k->sort_flags_begin},
                  {"ngrid_hash", &k->hash},
                  {"ngrid_radix_count", &k->radix_count},
                  {"ngrid_scan", &k->scan},

@@ -34,6 +34,12 @@ void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
     out->max_speed = F(MAX_SPEED);
     out->particle_count = sim->particle_count;
 #undef F
+    int64_t integrator = sim->iparam[NGRID_PARAM_INTEGRATOR - 100];
+    out->kick = integrator == NGRID_INTEGRATOR_VERLET && !sim->verlet_started ? 0.5f : 1.0f;
+    out->walls = (uint32_t)sim->iparam[NGRID_PARAM_WALLS - 100];
+    out->integrator = (uint32_t)integrator;
+    out->shape = (uint32_t)sim->iparam[NGRID_PARAM_SHAPE - 100];
+    out->track_motion = sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL;
 }
 
 static void release_events(ngrid_sim *sim) {
@@ -77,7 +83,7 @@ static int create_buffer(ngrid_context *ctx, size_t bytes, cl_mem *out) {
 static void release_buffers(ngrid_sim *sim) {
     cl_mem *all[] = {&sim->pos[0], &sim->pos[1],      &sim->vel[0],         &sim->vel[1],
                      &sim->force,  &sim->counts,      &sim->staging_pos,    &sim->staging_vel,
-                     &sim->sort_changed};
+                     &sim->sort_changed, &sim->sort_flags};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;
@@ -102,6 +108,7 @@ static int create_buffers(ngrid_sim *sim) {
     if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_pos);
     if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_vel);
     if (status == NGRID_OK) status = create_buffer(ctx, sizeof(cl_uint), &sim->sort_changed);
+    if (status == NGRID_OK) status = create_buffer(ctx, 3 * sizeof(cl_uint), &sim->sort_flags);
     if (status == NGRID_OK) {
         cl_uint zero = 0;
         NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->counts, &zero, sizeof zero, 0,
@@ -180,6 +187,7 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     const ngridi_kernels *kernels;
     status = select_kernels(sim, next, &kernels);
     if (status != NGRID_OK) return status;
+    if (param == NGRID_PARAM_INTEGRATOR) sim->verlet_started = 0;
     memcpy(sim->iparam, next, sizeof next);
     sim->kernels = kernels;
     return NGRID_OK;
@@ -192,7 +200,16 @@ int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value) {
                                param == NGRID_PARAM_PARTICLE_RADIUS))
         status = check_box_and_radius(sim, param, value);
     if (status != NGRID_OK) return status;
+    /* A term switched on or off selects another kernel variant. */
+    double previous = sim->fparam[param - 200];
     sim->fparam[param - 200] = value;
+    const ngridi_kernels *kernels;
+    status = select_kernels(sim, sim->iparam, &kernels);
+    if (status != NGRID_OK) {
+        sim->fparam[param - 200] = previous;
+        return status;
+    }
+    sim->kernels = kernels;
     return NGRID_OK;
 }
 
@@ -235,6 +252,7 @@ int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel) {
     NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof vel_flag, &vel_flag));
     int status = ngridi_enqueue(sim, k, cells, 0, 0);
     if (status == NGRID_OK) status = ngridi_ng_sort_until_sorted(sim);
+    sim->verlet_started = 0;
     return status;
 }
 
@@ -318,9 +336,12 @@ static int integrate(ngrid_sim *sim) {
     NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->force));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof cells, &cells));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof phys, &phys));
-    return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->sort_flags));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof phys, &phys));
+    int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+    if (status == NGRID_OK) sim->verlet_started = 1;
+    return status;
 }
 
 int ngridi_method_search(ngrid_sim *sim, int method) {
@@ -328,10 +349,11 @@ int ngridi_method_search(ngrid_sim *sim, int method) {
     switch (method) {
     case NGRID_METHOD_UNIFORM_GRID:
         status = ngridi_hash_organize(sim, NGRID_PHASE_ORGANIZE);
+        sim->lattice_valid = 0;
         return status == NGRID_OK ? ngridi_hash_collide(sim) : status;
     case NGRID_METHOD_BRUTE_FORCE: return ngridi_brute_collide(sim);
     default:
-        status = ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
+        status = ngridi_ng_organize(sim);
         return status == NGRID_OK ? ngridi_ng_gather(sim) : status;
     }
 }

@@ -24,6 +24,7 @@ static const param_info params[] = {
     {NGRID_PARAM_INTEGRATOR, "INTEGRATOR", 1, NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_EULER},
     {NGRID_PARAM_SHAPE, "SHAPE", 1, NGRID_SHAPE_SPHERE, NGRID_SHAPE_SPHERE},
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 1, 1},
+    {NGRID_PARAM_WALLS, "WALLS", 1, 1, 1},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1.0 / 64.0, 1.0 / 512.0},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0.5, 0.5},
@@ -45,25 +46,6 @@ static const param_info params[] = {
 };
 #define PARAM_COUNT (sizeof params / sizeof params[0])
 
-/* Values inside the bounds that this build does not implement yet: they must
- * give UNSUPPORTED and leave the value as it was. Delete a row when its
- * feature lands; the test then expects NGRID_OK for that value. */
-static const struct {
-    int param;
-    int64_t value;
-} unsupported[] = {
-    {NGRID_PARAM_SORT, NGRID_SORT_INCREMENTAL},
-    {NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-    {NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_VERLET},
-    {NGRID_PARAM_SHAPE, NGRID_SHAPE_BOX},
-};
-
-static int is_unsupported(int param, int64_t value) {
-    for (size_t i = 0; i < sizeof unsupported / sizeof unsupported[0]; i++) {
-        if (unsupported[i].param == param && unsupported[i].value == value) return 1;
-    }
-    return 0;
-}
 
 static int close_to(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(1.0, fabs(b)); }
 
@@ -169,6 +151,7 @@ static void test_bounds_sane(void **state) {
         {NGRID_PARAM_METHOD, 1, 3}, {NGRID_PARAM_NG_RADIUS, 1, 8},
         {NGRID_PARAM_SORT, 1, 2},   {NGRID_PARAM_INTEGRATOR, 1, 3},
         {NGRID_PARAM_SHAPE, 1, 2},  {NGRID_PARAM_SPECIALIZE, 0, 1},
+        {NGRID_PARAM_WALLS, 0, 1},
     };
     for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++) {
         double lo, hi;
@@ -258,8 +241,7 @@ static void check_int_bounds(ngrid_context *ctx, uint32_t dims) {
         size_t k = 0;
         for (;;) {
             int64_t value = ihi - ilo <= 16 ? v : probe[k];
-            set_i_expect(ctx, sim, p, value,
-                         is_unsupported(p->id, value) ? NGRID_ERR_UNSUPPORTED : NGRID_OK);
+            set_i_expect(ctx, sim, p, value, NGRID_OK);
             if (ihi - ilo <= 16 ? ++v > ihi : ++k == 4) break;
         }
         set_i_expect(ctx, sim, p, def, NGRID_OK);

@@ -127,6 +127,7 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_INTEGRATOR 104
 #define NGRID_PARAM_SHAPE 105
 #define NGRID_PARAM_SPECIALIZE 106
+#define NGRID_PARAM_WALLS 107 /* 1: the box's walls collide; 0: an open box */
 #define NGRID_PARAM_TIME_STEP 200
 #define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
 #define NGRID_PARAM_SPRING 202
