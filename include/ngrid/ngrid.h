@@ -110,14 +110,28 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_SORT_FULL 1        /* bitonic per axis, every step */
 #define NGRID_SORT_INCREMENTAL 2 /* odd-even transposition passes */
 
-/* Integrators (NGRID_PARAM_INTEGRATOR). */
-#define NGRID_INTEGRATOR_EULER 1 /* the NVIDIA sample's: contact impulses, explicit Euler */
+/* Integrators (NGRID_PARAM_INTEGRATOR). With relPos = pB - pA, n its unit
+ * vector, relVel = vB - vA and overlap = 2R - |relPos|, every contact gives
+ *   F = -SPRING*overlap*n + DAMPING*relVel + SHEAR*(relVel - (relVel.n)n)
+ *       + ATTRACTION*relPos.
+ * EULER (the NVIDIA particles sample, the default) adds F to the velocity as
+ *   an impulse (unit mass, the time step folded into the parameters):
+ *   v += F + collider;  v += g*dt;  v *= GLOBAL_DAMPING;  p += v*dt.
+ * SYMPLECTIC_EULER and VERLET take F as an acceleration in physical units:
+ *   v += (F + collider)*dt + g*dt, then the same damping and p += v*dt.
+ *   VERLET is leapfrog: the stored velocity is the half-step one, and the
+ *   first step after a scene load or state write kicks by dt/2.
+ * So EULER with parameters s at time step dt is the physical form with
+ * s/dt: SPRING_physical = SPRING_euler/dt, likewise DAMPING, SHEAR and
+ * ATTRACTION. Walls clamp and reflect (BOUNDARY_DAMPING) for all three. */
+#define NGRID_INTEGRATOR_EULER 1
 #define NGRID_INTEGRATOR_SYMPLECTIC_EULER 2
 #define NGRID_INTEGRATOR_VERLET 3
 
 /* Particle shapes (NGRID_PARAM_SHAPE). */
 #define NGRID_SHAPE_SPHERE 1 /* circle in 2D */
-#define NGRID_SHAPE_BOX 2    /* axis-aligned, half-size R */
+#define NGRID_SHAPE_BOX 2    /* axis-aligned, half-size R: normal along the axis of least
+                                overlap, overlap = 2R - |relPos| on that axis */
 
 /* Parameters. Integer ones (set/get_param_i) are 1xx, float ones 2xx. */
 #define NGRID_PARAM_METHOD 100
