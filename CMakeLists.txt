@@ -82,9 +82,7 @@ if(MATH_LIBRARY)
 endif()
 
 include(GNUInstallDirs)
-install(TARGETS ngrid LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ngrid DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+include(tools/ngrid_install.cmake)
 
 if(NGRID_BUILD_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt)
   add_subdirectory(tools)
