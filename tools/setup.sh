@@ -34,6 +34,12 @@ if [ ${#missing[@]} -gt 0 ]; then
     $sudo apt-get update -qq
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
+# The python3 on PATH may be a pyenv one that does not see Debian's
+# python3-numpy: give that interpreter its own numpy (tests/test_ffi.py).
+if ! python3 -c 'import numpy' 2>/dev/null; then
+    echo "setup.sh: installing numpy for $(command -v python3)" >&2
+    python3 -m pip install -q numpy
+fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DNGRID_WERROR="$werror" "${extra[@]}"
 cmake --build build -j"$(nproc)"
