@@ -28,3 +28,73 @@ ngrid_add_suite(test_api ngrid api)
 ngrid_add_suite(test_params ngrid params)
 ngrid_add_suite(test_ngrid ngrid_internal ngrid test_lattice.c)
 ngrid_add_suite(test_physics ngrid_internal physics test_lattice.c)
+
+# ---- FFI, ABI, install and threads (issue 7) -------------------------------
+# Labels ffi, abi, install, threads. The Python and ABI tests need the shared
+# library; the C++ header test only runs where a C++ compiler exists.
+if(BUILD_SHARED_LIBS)
+    set(Python3_FIND_UNVERSIONED_NAMES FIRST) # the `python3` that setup.sh gave numpy
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+        add_test(NAME test_ffi COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ffi.py)
+        add_test(NAME test_python_example
+                 COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/python/example.py
+                         --particles 1024 --steps 5 --png ${CMAKE_CURRENT_BINARY_DIR}/example.png)
+        set_tests_properties(test_ffi test_python_example PROPERTIES
+            LABELS "ffi;device" TIMEOUT 600
+            ENVIRONMENT "NGRID_LIBRARY=$<TARGET_FILE:ngrid>")
+    else()
+        message(WARNING "python3 not found: test_ffi will fail (run tools/setup.sh)")
+        add_test(NAME test_ffi COMMAND ${CMAKE_COMMAND} -E false)
+        set_tests_properties(test_ffi PROPERTIES LABELS "ffi;device")
+    endif()
+
+    add_test(NAME test_abi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_abi.sh
+                                   $<TARGET_FILE:ngrid> ${PROJECT_SOURCE_DIR}/include/ngrid/ngrid.h)
+    set_tests_properties(test_abi PROPERTIES LABELS "abi")
+
+    add_test(NAME test_install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh
+                                       ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                                       ${CMAKE_CURRENT_SOURCE_DIR}/consumer
+                                       ${CMAKE_CURRENT_BINARY_DIR}/install_test ${CMAKE_C_COMPILER})
+    set_tests_properties(test_install PROPERTIES LABELS "install;device" TIMEOUT 600)
+endif()
+
+# The header as strict C99 and as C++ (built here; a header that does not
+# compile fails the build).
+add_executable(test_header_c99 test_header_c99.c)
+target_link_libraries(test_header_c99 PRIVATE ngrid)
+set_target_properties(test_header_c99 PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                                                  C_EXTENSIONS OFF)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    target_compile_options(test_header_c99 PRIVATE -pedantic-errors -Wall -Wextra -Werror)
+endif()
+add_test(NAME test_header_c99 COMMAND test_header_c99)
+set_tests_properties(test_header_c99 PROPERTIES LABELS "abi")
+
+include(CheckLanguage)
+check_language(CXX)
+if(CMAKE_CXX_COMPILER)
+    enable_language(CXX)
+    add_executable(test_header_cxx test_header_cxx.cpp)
+    target_link_libraries(test_header_cxx PRIVATE ngrid)
+    set_target_properties(test_header_cxx PROPERTIES CXX_STANDARD 11 CXX_STANDARD_REQUIRED ON
+                                                     CXX_EXTENSIONS OFF)
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+        # Not the directory's C warning set: -Wstrict-prototypes is C only.
+        set_property(TARGET test_header_cxx PROPERTY COMPILE_OPTIONS
+                     -Wall -Wextra -Wpedantic -Werror)
+    endif()
+    add_test(NAME test_header_cxx COMMAND test_header_cxx)
+    set_tests_properties(test_header_cxx PROPERTIES LABELS "abi")
+else()
+    message(STATUS "no C++ compiler: test_header_cxx is not built")
+endif()
+
+find_package(Threads REQUIRED)
+add_executable(test_threads test_threads.c)
+target_link_libraries(test_threads PRIVATE ngrid Threads::Threads)
+set_target_properties(test_threads PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON)
+add_test(NAME test_threads COMMAND test_threads)
+set_tests_properties(test_threads PROPERTIES LABELS "threads;device" TIMEOUT 600)
+# ---- end of FFI, ABI, install and threads ----------------------------------
