@@ -122,7 +122,11 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
         *dist = fabs(along);
         return 1;
     }
-    float d = sqrt(dot_dims(rel_pos, rel_pos));
+    /* A conservative test on the squared distance first keeps the square
+     * root off the hot path; the exact test on the distance decides. */
+    float d2 = dot_dims(rel_pos, rel_pos);
+    if (!(d2 < collide_dist * collide_dist * 1.0001f)) return 0;
+    float d = sqrt(d2);
     if (!(d < collide_dist)) return 0;
     *n = d > 0.0f ? rel_pos / d : coincident_direction(id_a, id_b);
     *dist = d;

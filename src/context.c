@@ -211,6 +211,7 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
                                    &ctx->local_mem_bytes, NULL));
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_GLOBAL_MEM_SIZE,
                                    sizeof ctx->global_mem_bytes, &ctx->global_mem_bytes, NULL));
+    ctx->device_global_mem_bytes = ctx->global_mem_bytes;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_MEM_ALLOC_SIZE,
                                    sizeof ctx->max_alloc_bytes, &ctx->max_alloc_bytes, NULL));
     cl_device_type type = 0;
@@ -262,4 +263,9 @@ const char *ngrid_context_device_name(const ngrid_context *ctx) {
 
 const char *ngrid_context_errmsg(const ngrid_context *ctx) {
     return ctx ? ctx->errmsg : "no context (NULL handle)";
+}
+
+void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes) {
+    if (!ctx) return;
+    ctx->global_mem_bytes = bytes ? bytes : ctx->device_global_mem_bytes;
 }

@@ -101,7 +101,8 @@ struct ngrid_context {
     cl_command_queue queue;
     size_t max_work_group;
     cl_ulong local_mem_bytes;
-    cl_ulong global_mem_bytes;
+    cl_ulong global_mem_bytes; /* as the device reports it, or a test's limit */
+    cl_ulong device_global_mem_bytes;
     cl_ulong max_alloc_bytes;
     int is_cpu;
     char device_name[512];
@@ -111,7 +112,7 @@ struct ngrid_context {
 };
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
-enum { NGRIDI_IPARAMS = 8 };
+enum { NGRIDI_IPARAMS = 9 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 18 };
 
@@ -278,5 +279,8 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
+/* Pretends the device has only `bytes` of global memory (0 restores the
+ * real size), so tests can reach NGRID_ERR_OUT_OF_MEMORY. */
+void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes);
 
 #endif /* NGRID_INTERNAL_H */

@@ -362,7 +362,7 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
     NGRID_SIM_CHECK(sim);
     int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
     for (uint32_t s = 0; s < steps; s++) {
-        sim->recording = s + 1 == steps;
+        sim->recording = s + 1 == steps && sim->iparam[NGRID_PARAM_TIMINGS - 100];
         if (sim->recording) release_events(sim);
         int status = ngridi_method_search(sim, method);
         if (status == NGRID_OK) status = integrate(sim);
@@ -415,6 +415,8 @@ int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {
                    NGRID_ERR_INVALID_ARG, "phase_ms: unknown phase %d", phase);
     NGRIDI_FAIL_IF(ctx, sim->steps_done == 0, NGRID_ERR_STATE,
                    "phase_ms: no step has run yet");
+    NGRIDI_FAIL_IF(ctx, !sim->iparam[NGRID_PARAM_TIMINGS - 100], NGRID_ERR_STATE,
+                   "phase_ms: timings are off (NGRID_PARAM_TIMINGS = 0)");
     if (phase != NGRID_PHASE_TOTAL) return phase_span_ms(sim, phase, ms);
     double total = 0.0;
     for (int p = NGRID_PHASE_ORGANIZE; p < NGRID_PHASE_TOTAL; p++) {

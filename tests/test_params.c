@@ -25,6 +25,7 @@ static const param_info params[] = {
     {NGRID_PARAM_SHAPE, "SHAPE", 1, NGRID_SHAPE_SPHERE, NGRID_SHAPE_SPHERE},
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 1, 1},
     {NGRID_PARAM_WALLS, "WALLS", 1, 1, 1},
+    {NGRID_PARAM_TIMINGS, "TIMINGS", 1, 1, 1},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1.0 / 64.0, 1.0 / 512.0},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0.5, 0.5},
@@ -151,7 +152,7 @@ static void test_bounds_sane(void **state) {
         {NGRID_PARAM_METHOD, 1, 3}, {NGRID_PARAM_NG_RADIUS, 1, 8},
         {NGRID_PARAM_SORT, 1, 2},   {NGRID_PARAM_INTEGRATOR, 1, 3},
         {NGRID_PARAM_SHAPE, 1, 2},  {NGRID_PARAM_SPECIALIZE, 0, 1},
-        {NGRID_PARAM_WALLS, 0, 1},
+        {NGRID_PARAM_WALLS, 0, 1}, {NGRID_PARAM_TIMINGS, 0, 1},
     };
     for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++) {
         double lo, hi;

@@ -142,6 +142,8 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_SHAPE 105
 #define NGRID_PARAM_SPECIALIZE 106
 #define NGRID_PARAM_WALLS 107 /* 1: the box's walls collide; 0: an open box */
+#define NGRID_PARAM_TIMINGS 108 /* 1: keep the last step's profiling events for
+                                   ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
 #define NGRID_PARAM_TIME_STEP 200
 #define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
 #define NGRID_PARAM_SPRING 202
@@ -230,7 +232,8 @@ NGRID_API int ngrid_sim_finish(ngrid_sim *sim);
 NGRID_API int ngrid_sim_read_contact_counts(ngrid_sim *sim, uint32_t *counts, size_t count);
 
 /* Device time in milliseconds of phase NGRID_PHASE_* in the last step
- * (profiling events). Waits for that step. STATE before the first step. */
+ * (profiling events). Waits for that step. STATE before the first step or
+ * when NGRID_PARAM_TIMINGS is 0. */
 NGRID_API int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms);
 
 /* Computes metric NGRID_METRIC_* on the current state; may run extra device
