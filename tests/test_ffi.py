@@ -472,6 +472,11 @@ class TestSimulation(unittest.TestCase):
             self.assertTrue(np.array_equal(before_pos, after_pos), "measure changes nothing")
             self.assertTrue(np.array_equal(before_vel, after_vel))
             expect_error(self, ngrid.ERR_INVALID_ARG, sim.measure, 99)
+            # Without timings the step keeps no profiling events.
+            sim.timings = 0
+            sim.step(1)
+            err = expect_error(self, ngrid.ERR_STATE, sim.phase_ms, "GATHER")
+            self.assertIn("TIMINGS", err.message)
 
     def test_deterministic(self):
         results = []
