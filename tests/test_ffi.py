@@ -536,7 +536,7 @@ def main():
             failed += 1
         else:
             print("test_ffi: all %d exported functions were called" % len(header_functions()))
-    print("%d passed, %d failed" % (run - failed, failed))
+    print("%d passed, %d failed" % (max(run - failed, 0), failed))
     return 0 if failed == 0 and result.wasSuccessful() else 1
 
 

@@ -235,7 +235,8 @@ _REPO = os.path.dirname(os.path.dirname(_HERE))
 def _candidates():
     env = os.environ.get("NGRID_LIBRARY")
     if env:
-        return [env]
+        # A relative path means this directory, not the loader's search path.
+        return [os.path.abspath(env) if os.path.exists(env) else env]
     out = []
     for folder in (_HERE, os.path.join(_REPO, "build")):
         names = glob.glob(os.path.join(folder, "libngrid.so*"))
