@@ -1,9 +1,9 @@
 /* Sorting the neighborhood grid: every lattice line along one axis is sorted
  * by (coordinate on that axis, id). Sorting one axis can break another's
  * order, so a fully sorted state takes rounds of x, y(, z) passes until none
- * changes anything (*changed stays 0); a step runs one round, as the paper. Lines are addressed by (line, stride):
- * cell k of line g is base + k * stride with
- * base = (g % stride) + (g / stride) * stride * line_len. */
+ * changes anything (*changed stays 0); a step runs one round, as the paper.
+ * Lines are addressed by (line, stride): cell k of line g is
+ * base + k * stride with base = (g % stride) + (g / stride) * stride * line_len. */
 
 inline uint line_base(uint line, uint line_len, uint stride) {
     return (line % stride) + (line / stride) * stride * line_len;
@@ -18,21 +18,36 @@ inline ulong sort_key(float4 p, uint axis) {
     return ((ulong)u << 32) | record_id(p);
 }
 
-/* One work-group sorts one whole line with bitonic sort in local memory,
- * one work-item per compare-exchange (lines of up to twice the work-group
- * limit loop). Only (key, slot) pairs move there; the records move once,
- * from the input buffers to the output buffers. */
-__kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const float4 *vel_in,
-                               __global float4 *pos_out, __global float4 *vel_out, uint axis,
+/* Lines already in order are the common case from one step to the next:
+ * both kernels below test that first and then write nothing, so sort work
+ * goes only where the order broke. A line out of order is sorted completely
+ * with bitonic sort on (key, slot) pairs in local memory, its records staged
+ * there too and written back in place in their new order. */
+
+/* A work-group per line, a work-item per compare-exchange (longer lines
+ * loop). Suits GPUs. */
+__kernel void ngrid_sort_lines(__global float4 *pos, __global float4 *vel, uint axis,
                                uint line_len, uint stride, __global uint *changed,
-                               __local ulong *keys, __local uint *slots) {
+                               __local ulong *keys, __local uint *slots,
+                               __local float4 *stage_pos, __local float4 *stage_vel,
+                               __local uint *unsorted) {
     uint base = line_base(get_group_id(0), line_len, stride);
     uint lid = get_local_id(0), lsz = get_local_size(0);
+    if (lid == 0) *unsorted = 0u;
     for (uint i = lid; i < line_len; i += lsz) {
-        keys[i] = sort_key(pos_in[base + i * stride], axis);
+        keys[i] = sort_key(pos[base + i * stride], axis);
         slots[i] = i;
     }
     barrier(CLK_LOCAL_MEM_FENCE);
+    for (uint i = lid; i + 1 < line_len; i += lsz)
+        if (keys[i] > keys[i + 1]) *unsorted = 1u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (!*unsorted) return; /* uniform over the group */
+    if (lid == 0) *changed = 1u;
+    for (uint i = lid; i < line_len; i += lsz) {
+        stage_pos[i] = pos[base + i * stride];
+        stage_vel[i] = vel[base + i * stride];
+    }
     uint half_len = line_len >> 1;
     for (uint k = 2; k <= line_len; k <<= 1) {
         for (uint j = k >> 1; j > 0; j >>= 1) {
@@ -50,28 +65,37 @@ __kernel void ngrid_sort_lines(__global const float4 *pos_in, __global const flo
         }
     }
     for (uint i = lid; i < line_len; i += lsz) {
-        uint from = base + slots[i] * stride, to = base + i * stride;
-        if (slots[i] != i) *changed = 1u;
-        pos_out[to] = pos_in[from];
-        vel_out[to] = vel_in[from];
+        pos[base + i * stride] = stage_pos[slots[i]];
+        vel[base + i * stride] = stage_vel[slots[i]];
     }
 }
 
-/* The same sort with one work-item per line, each owning a strided slice of
- * local memory (element i of lane l at i * lanes + l): no barriers, and
- * neighbouring lanes touch neighbouring words. Suits CPUs. */
-__kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
-                                      __global const float4 *vel_in, __global float4 *pos_out,
-                                      __global float4 *vel_out, uint axis, uint line_len,
-                                      uint stride, __global uint *changed,
-                                      __local ulong *keys, __local uint *slots) {
+/* A work-item per line, each owning a strided slice of local memory
+ * (element i of lane l at i * lanes + l), no barriers: each line skips or
+ * sorts on its own. Suits CPUs. */
+__kernel void ngrid_sort_lines_serial(__global float4 *pos, __global float4 *vel, uint axis,
+                                      uint line_len, uint stride, __global uint *changed,
+                                      __local ulong *keys, __local uint *slots,
+                                      __local float4 *stage_pos, __local float4 *stage_vel) {
     uint lanes = get_local_size(0), lane = get_local_id(0);
     __local ulong *key = keys + lane;
     __local uint *slot = slots + lane;
     uint base = line_base(get_global_id(0), line_len, stride);
+    int unsorted = 0;
+    ulong previous = 0;
     for (uint i = 0; i < line_len; i++) {
-        key[i * lanes] = sort_key(pos_in[base + i * stride], axis);
+        ulong k = sort_key(pos[base + i * stride], axis);
+        unsorted |= i > 0 && k < previous;
+        previous = k;
+        key[i * lanes] = k;
         slot[i * lanes] = i;
+    }
+    if (!unsorted) return;
+    *changed = 1u;
+    __local float4 *staged_pos = stage_pos + lane, *staged_vel = stage_vel + lane;
+    for (uint i = 0; i < line_len; i++) {
+        staged_pos[i * lanes] = pos[base + i * stride];
+        staged_vel[i * lanes] = vel[base + i * stride];
     }
     uint half_len = line_len >> 1;
     for (uint k = 2; k <= line_len; k <<= 1) {
@@ -79,23 +103,20 @@ __kernel void ngrid_sort_lines_serial(__global const float4 *pos_in,
             for (uint t = 0; t < half_len; t++) {
                 uint a = ((t & ~(j - 1)) << 1) | (t & (j - 1)), b = a + j;
                 ulong ka = key[a * lanes], kb = key[b * lanes];
-                uint sa = slot[a * lanes], sb = slot[b * lanes];
-                int swap = (ka > kb) == ((a & k) == 0);
-                key[a * lanes] = swap ? kb : ka;
-                key[b * lanes] = swap ? ka : kb;
-                slot[a * lanes] = swap ? sb : sa;
-                slot[b * lanes] = swap ? sa : sb;
-                /* Uniform for the whole group: it makes the runtime's loop
-                 * over work-items the innermost one, so it vectorizes. */
-                barrier(CLK_LOCAL_MEM_FENCE);
+                if ((ka > kb) == ((a & k) == 0)) {
+                    key[a * lanes] = kb;
+                    key[b * lanes] = ka;
+                    uint s = slot[a * lanes];
+                    slot[a * lanes] = slot[b * lanes];
+                    slot[b * lanes] = s;
+                }
             }
         }
     }
     for (uint i = 0; i < line_len; i++) {
-        uint from = base + slot[i * lanes] * stride, to = base + i * stride;
-        if (slot[i * lanes] != i) *changed = 1u;
-        pos_out[to] = pos_in[from];
-        vel_out[to] = vel_in[from];
+        uint from = slot[i * lanes] * lanes;
+        pos[base + i * stride] = staged_pos[from];
+        vel[base + i * stride] = staged_vel[from];
     }
 }
 

@@ -126,7 +126,7 @@ struct ngrid_sim {
     uint32_t lattice[3]; /* cells per axis, powers of two; z is 1 in 2D */
     uint32_t cells;      /* lattice[0] * lattice[1] * lattice[2] */
 
-    cl_mem pos[2], vel[2]; /* lattice records, double-buffered for the sort */
+    cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid reorder target */
     int cur;               /* which of pos/vel holds the state */
     cl_mem force;          /* contact impulse per lattice cell, from the gather */
     cl_mem counts;         /* contacts per particle, id order */

@@ -56,22 +56,24 @@ static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
     return limit;
 }
 
-/* Local memory per line cell: a 64-bit key and a 32-bit slot. */
-#define SORT_BYTES_PER_CELL 12
+/* Local memory per line cell: a 64-bit key, a 32-bit slot, the record. */
+#define SORT_BYTES_PER_CELL (8 + 4 + 32)
 /* Lines per work-group of the serial kernel (its lanes). */
 #define SERIAL_LANES 16
 
 static void set_line_args(ngrid_sim *sim, cl_kernel k, uint32_t axis, uint32_t len,
-                          uint32_t stride, cl_int *err) {
+                          uint32_t stride, size_t lanes, cl_int *err) {
     cl_uint a = axis, l = len, s = stride;
-    int in = sim->cur, out = 1 - sim->cur;
-    *err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[in]);
-    *err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[in]);
-    *err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[out]);
-    *err |= clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[out]);
-    *err |= clSetKernelArg(k, 4, sizeof a, &a);
-    *err |= clSetKernelArg(k, 5, sizeof l, &l);
-    *err |= clSetKernelArg(k, 6, sizeof s, &s);
+    *err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    *err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    *err |= clSetKernelArg(k, 2, sizeof a, &a);
+    *err |= clSetKernelArg(k, 3, sizeof l, &l);
+    *err |= clSetKernelArg(k, 4, sizeof s, &s);
+    *err |= clSetKernelArg(k, 5, sizeof(cl_mem), &sim->sort_changed);
+    *err |= clSetKernelArg(k, 6, lanes * len * sizeof(cl_ulong), NULL);
+    *err |= clSetKernelArg(k, 7, lanes * len * sizeof(cl_uint), NULL);
+    *err |= clSetKernelArg(k, 8, lanes * len * 4 * sizeof(cl_float), NULL);
+    *err |= clSetKernelArg(k, 9, lanes * len * 4 * sizeof(cl_float), NULL);
 }
 
 /* A work-group per line, a work-item per compare-exchange. */
@@ -82,14 +84,10 @@ static int sort_axis_group(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t
     size_t local = len / 2, limit = kernel_work_group_limit(ctx, k);
     while (local > limit) local >>= 1;
     cl_int err = CL_SUCCESS;
-    set_line_args(sim, k, axis, len, stride, &err);
-    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &sim->sort_changed);
-    err |= clSetKernelArg(k, 8, len * sizeof(cl_ulong), NULL);
-    err |= clSetKernelArg(k, 9, len * sizeof(cl_uint), NULL);
+    set_line_args(sim, k, axis, len, stride, 1, &err);
+    err |= clSetKernelArg(k, 10, sizeof(cl_uint), NULL);
     NGRIDI_CL(ctx, err);
-    int status = ngridi_enqueue(sim, k, (size_t)(sim->cells / len) * local, local, phase);
-    if (status == NGRID_OK) sim->cur = 1 - sim->cur;
-    return status;
+    return ngridi_enqueue(sim, k, (size_t)(sim->cells / len) * local, local, phase);
 }
 
 /* A work-item per line, SERIAL_LANES lines per work-group. */
@@ -100,14 +98,9 @@ static int sort_axis_serial(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     cl_uint lines = sim->cells / len;
     size_t lanes = SERIAL_LANES < lines ? SERIAL_LANES : lines;
     cl_int err = CL_SUCCESS;
-    set_line_args(sim, k, axis, len, stride, &err);
-    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &sim->sort_changed);
-    err |= clSetKernelArg(k, 8, lanes * len * sizeof(cl_ulong), NULL);
-    err |= clSetKernelArg(k, 9, lanes * len * sizeof(cl_uint), NULL);
+    set_line_args(sim, k, axis, len, stride, lanes, &err);
     NGRIDI_CL(ctx, err);
-    int status = ngridi_enqueue(sim, k, lines, lanes, phase);
-    if (status == NGRID_OK) sim->cur = 1 - sim->cur;
-    return status;
+    return ngridi_enqueue(sim, k, lines, lanes, phase);
 }
 
 /* Which kernel sorts lines of len cells: local memory must hold them. */
