@@ -31,3 +31,22 @@ if(UNIX)
 endif()
 
 install(TARGETS ngrid-bench RUNTIME DESTINATION bin)
+
+# ngrid-view (tools/view): ON by default when GLFW (pkg-config glfw3), OpenGL
+# and libpng are all found. The library itself never depends on them.
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_check_modules(NGRID_VIEW_GLFW3 QUIET glfw3)
+endif()
+find_package(OpenGL QUIET)
+find_package(PNG QUIET)
+if(NGRID_VIEW_GLFW3_FOUND AND OPENGL_FOUND AND PNG_FOUND)
+  set(NGRID_VIEWER_DEFAULT ON)
+else()
+  set(NGRID_VIEWER_DEFAULT OFF)
+endif()
+option(NGRID_BUILD_VIEWER "Build ngrid-view (needs GLFW, OpenGL and libpng)"
+       ${NGRID_VIEWER_DEFAULT})
+if(NGRID_BUILD_VIEWER)
+  add_subdirectory(view)
+endif()
