@@ -99,3 +99,23 @@ set_target_properties(test_threads PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED 
 add_test(NAME test_threads COMMAND test_threads)
 set_tests_properties(test_threads PROPERTIES LABELS "threads;device" TIMEOUT 600)
 # ---- end of FFI, ABI, install and threads ----------------------------------
+
+# ---- ngrid-view (issue 8) ---------------------------------------------------
+# Renders the paper scene headless under Xvfb with Mesa and checks the PNGs of
+# frames 1 and 30 (tests/viewer_png_check.py, no numpy). Registered when the
+# viewer is built and xvfb-run exists; CI (-Werror) registers it regardless,
+# so a missing xvfb-run fails there instead of skipping (tools/setup.sh
+# installs it).
+if(TARGET ngrid-view)
+    find_program(NGRID_XVFB_RUN xvfb-run)
+    if(NGRID_XVFB_RUN OR NGRID_WERROR)
+        add_test(NAME test_viewer
+                 COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_viewer.sh $<TARGET_FILE:ngrid-view>
+                         ${CMAKE_CURRENT_SOURCE_DIR}/viewer_png_check.py
+                         ${CMAKE_CURRENT_BINARY_DIR}/viewer)
+        set_tests_properties(test_viewer PROPERTIES LABELS "viewer;device" TIMEOUT 300)
+    else()
+        message(STATUS "test_viewer not registered: xvfb-run not found")
+    endif()
+endif()
+# ---- end ngrid-view ----------------------------------------------------------
