@@ -29,6 +29,7 @@ ngrid_add_suite(test_params ngrid params)
 ngrid_add_suite(test_ngrid ngrid_internal ngrid test_lattice.c)
 ngrid_add_suite(test_physics ngrid_internal physics test_lattice.c)
 ngrid_add_suite(test_hash ngrid hash)
+ngrid_add_suite(test_metrics ngrid_internal metrics test_lattice.c)
 ngrid_add_suite(test_skip ngrid_internal skip test_lattice.c)
 
 # ---- FFI, ABI, install and threads (issue 7) -------------------------------
