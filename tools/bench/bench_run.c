@@ -109,7 +109,17 @@ static int measure(struct run *r, int metric, const char *column, bench_metric *
     return metric_status(r, m->status, column);
 }
 
-static int setup(struct run *r) {
+/* Runs a hook; a failure it does not name is named for it. */
+static int run_hook(struct run *r, bench_hook hook, const char *generic) {
+    int status;
+    if (!hook) return NGRID_OK;
+    r->what[0] = '\0';
+    status = hook(r->sim, r->cfg->hook_user, r->what, sizeof(r->what));
+    if (status != NGRID_OK && r->what[0] == '\0') snprintf(r->what, sizeof(r->what), "%s", generic);
+    return status;
+}
+
+static int open_sim(struct run *r) {
     const bench_config *c = r->cfg;
     int status = called(r, ngrid_sim_create(r->s->ctx, c->particles, (uint32_t)c->dims, &r->sim),
                         "ngrid_sim_create");
@@ -127,10 +137,30 @@ static int setup(struct run *r) {
                        bench_integrator_name(c->integrator));
     if (status == NGRID_OK)
         status = called(r, ngrid_sim_load_scene(r->sim, c->scene, c->seed), "loading the scene");
+    if (status == NGRID_OK) status = run_hook(r, c->prepare, "preparing the row");
+    return status;
+}
+
+static int setup(struct run *r) {
+    const bench_config *c = r->cfg;
+    int status = open_sim(r);
     if (status == NGRID_OK && c->warmup > 0) {
         status = called(r, ngrid_sim_step(r->sim, (uint32_t)c->warmup), "warm-up steps");
         if (status == NGRID_OK) status = called(r, ngrid_sim_finish(r->sim), "warm-up steps");
     }
+    return status;
+}
+
+int bench_sim_open(bench_session *s, const bench_config *cfg, ngrid_sim **out, char *what,
+                   size_t cap) {
+    struct run r;
+    int status;
+    memset(&r, 0, sizeof(r));
+    r.s = s;
+    r.cfg = cfg;
+    status = open_sim(&r);
+    *out = r.sim;
+    if (what && cap > 0) snprintf(what, cap, "%s", status == NGRID_OK ? "" : r.what);
     return status;
 }
 
@@ -217,7 +247,29 @@ static int run_measured(struct run *r, double *samples, bench_result *out) {
             out->energy_drift.value = relative_change(e0.value, e1.value);
         }
     }
+    if (status == NGRID_OK) status = run_hook(r, r->cfg->inspect, "inspecting the final state");
     return status;
+}
+
+int bench_run_not_produced(bench_session *s, int method, const char *label, int status,
+                           const char *what) {
+    const char *msg = bench_session_errmsg(s, status);
+    char key[512], text[768];
+    int outcome;
+    if (status == NGRID_ERR_UNSUPPORTED) {
+        /* Said once per method and reason; the closing summary lists every row. */
+        outcome = BENCH_RUN_SKIPPED;
+        snprintf(key, sizeof(key), "skip %s %s %s", bench_method_name(method), what, msg);
+        snprintf(text, sizeof(text), "skipped %s: %s: %s", label, what, msg);
+        bench_session_note_once(s, key, text);
+    } else {
+        outcome = BENCH_RUN_FAILED;
+        bench_progress_note(&s->progress, "%s: %s failed: %s: %s", label, what,
+                            ngrid_status_string(status), msg);
+        s->runs_failed++;
+    }
+    bench_session_missing(s, label);
+    return outcome;
 }
 
 int bench_run(bench_session *s, const bench_config *cfg, const char *label, bench_result *out) {
@@ -247,24 +299,9 @@ int bench_run(bench_session *s, const bench_config *cfg, const char *label, benc
     if (status == NGRID_OK) {
         result_summary(out, summary, sizeof(summary));
     } else {
-        const char *msg = bench_session_errmsg(s, status);
-        char key[512], text[768];
-        if (status == NGRID_ERR_UNSUPPORTED) {
-            /* Said once per method and reason; the closing summary lists every row. */
-            outcome = BENCH_RUN_SKIPPED;
-            snprintf(key, sizeof(key), "skip %s %s %s", bench_method_name(cfg->method), r.what,
-                     msg);
-            snprintf(text, sizeof(text), "skipped %s: %s: %s", label, r.what, msg);
-            bench_session_note_once(s, key, text);
-            snprintf(summary, sizeof(summary), "skipped (unsupported)");
-        } else {
-            outcome = BENCH_RUN_FAILED;
-            bench_progress_note(&s->progress, "%s: %s failed: %s: %s", label, r.what,
-                                ngrid_status_string(status), msg);
-            snprintf(summary, sizeof(summary), "failed");
-            s->runs_failed++;
-        }
-        bench_session_missing(s, label);
+        outcome = bench_run_not_produced(s, cfg->method, label, status, r.what);
+        snprintf(summary, sizeof(summary), "%s",
+                 outcome == BENCH_RUN_SKIPPED ? "skipped (unsupported)" : "failed");
     }
     /* Destroyed after the message is read: destroying may reset it. */
     ngrid_sim_destroy(r.sim);

@@ -4,6 +4,7 @@
 
 #include "bench_session.h"
 
+#include <stddef.h>
 #include <stdint.h>
 
 /* One measured value; status is NGRID_OK when value holds, else the reason it
@@ -12,6 +13,12 @@ typedef struct bench_metric {
     int status;
     double value;
 } bench_metric;
+
+/* A row's own set-up, after the scene is loaded and before the warm-up (more
+ * parameters, a state to write), or its own look at the final state after the
+ * metrics. Returns an NGRID status; on failure writes what failed into
+ * what[cap] (or leaves it empty for a generic "preparing the row"). */
+typedef int (*bench_hook)(ngrid_sim *sim, void *user, char *what, size_t cap);
 
 typedef struct bench_config {
     int method; /* NGRID_METHOD_* */
@@ -25,7 +32,10 @@ typedef struct bench_config {
     int steps;
     int warmup;
     uint64_t seed;
-    int energy; /* also measure energy_drift and max_penetration */
+    int energy;         /* also measure energy_drift and max_penetration */
+    bench_hook prepare; /* optional, see bench_hook */
+    bench_hook inspect; /* optional: called on the final state, before the sim is destroyed */
+    void *hook_user;
 } bench_config;
 
 /* Indexes of bench_result.ms_phase. */
@@ -57,9 +67,25 @@ void bench_config_label(const bench_config *cfg, int detailed, char *buf, size_t
 /* The row's expected cost in arbitrary units, to estimate the time left. */
 double bench_config_work(const bench_config *cfg);
 
+/* Creates the sim of cfg, sets its method, lattice and integrator parameters,
+ * loads the scene and runs cfg->prepare: what bench_run does before its
+ * warm-up, for a subcommand that steps the sim its own way. *out is the sim
+ * (destroy it) or NULL; on failure what[cap] names the call that failed. */
+int bench_sim_open(bench_session *s, const bench_config *cfg, ngrid_sim **out, char *what,
+                   size_t cap);
+
+/* Reports a row that could not be produced because `what` returned status
+ * (not NGRID_OK): UNSUPPORTED is a skip, said once per method and reason;
+ * anything else a failure. Records the row as not produced. Call it before
+ * destroying the sim (that may reset the message). Returns BENCH_RUN_SKIPPED
+ * or BENCH_RUN_FAILED. */
+int bench_run_not_produced(bench_session *s, int method, const char *label, int status,
+                           const char *what);
+
 /* Runs one row: create the sim, set its parameters, load the scene, warm-up
  * steps untimed, then timed steps one at a time each drained with
- * ngrid_sim_finish, then the accuracy metrics on the final state. Shows
+ * ngrid_sim_finish, then the accuracy metrics on the final state, then
+ * cfg->inspect if set. Shows
  * progress under `label`; on SKIPPED or FAILED says why on stderr and records
  * the row as not produced. */
 int bench_run(bench_session *s, const bench_config *cfg, const char *label, bench_result *out);
