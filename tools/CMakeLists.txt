@@ -14,6 +14,8 @@ add_executable(ngrid-bench
   bench/bench_run.c
   bench/bench_sweep.c
   bench/bench_pareto.c
+  bench/bench_skip.c
+  bench/bench_stress.c
   bench/bench_devices.c
 )
 set_target_properties(ngrid-bench PROPERTIES

@@ -18,7 +18,8 @@ int main(int argc, char **argv) {
      * if something in the process changes the locale. */
     setlocale(LC_ALL, "C");
 
-    if (argc < 2) return bench_usage_error("missing command: devices, sweep or pareto");
+    if (argc < 2)
+        return bench_usage_error("missing command: devices, sweep, pareto, skip or stress");
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         bench_print_help();
         return 0;
@@ -31,8 +32,8 @@ int main(int argc, char **argv) {
     if (command < 0) {
         if (argv[1][0] == '-')
             return bench_usage_error("expected a command before option '%s'", argv[1]);
-        return bench_usage_error("unknown command '%s': expected devices, sweep or pareto",
-                                 argv[1]);
+        return bench_usage_error(
+            "unknown command '%s': expected devices, sweep, pareto, skip or stress", argv[1]);
     }
     switch (bench_options_parse(command, argc - 2, argv + 2, &opt)) {
     case BENCH_PARSE_HELP: bench_print_help(); return 0;
@@ -43,6 +44,8 @@ int main(int argc, char **argv) {
     switch (command) {
     case BENCH_CMD_DEVICES: return bench_devices_main(&opt);
     case BENCH_CMD_SWEEP: return bench_sweep_main(&opt);
+    case BENCH_CMD_SKIP: return bench_skip_main(&opt);
+    case BENCH_CMD_STRESS: return bench_stress_main(&opt);
     default: return bench_pareto_main(&opt);
     }
 }

@@ -12,6 +12,10 @@
 #define DEFAULT_STEPS 20
 #define DEFAULT_WARMUP 5
 #define DEFAULT_PARETO_PARTICLES 65536u
+#define DEFAULT_STRESS_PARTICLES 4096u
+#define DEFAULT_LONG_STEPS 20000
+#define DEFAULT_SWEEP_STEPS 2000
+#define DEFAULT_SAMPLE_EVERY 50
 #define SWEEP_MIN_LOG2 10 /* 1,024 */
 #define SWEEP_MAX_LOG2 18 /* 262,144 */
 
@@ -20,8 +24,11 @@ struct name_value {
     int value;
 };
 
-static const struct name_value command_names[] = {
-    {"devices", BENCH_CMD_DEVICES}, {"sweep", BENCH_CMD_SWEEP}, {"pareto", BENCH_CMD_PARETO}};
+static const struct name_value command_names[] = {{"devices", BENCH_CMD_DEVICES},
+                                                  {"sweep", BENCH_CMD_SWEEP},
+                                                  {"pareto", BENCH_CMD_PARETO},
+                                                  {"skip", BENCH_CMD_SKIP},
+                                                  {"stress", BENCH_CMD_STRESS}};
 static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
                                                  {"ug", NGRID_METHOD_UNIFORM_GRID},
                                                  {"brute", NGRID_METHOD_BRUTE_FORCE}};
@@ -104,6 +111,10 @@ enum opt_id {
     OPT_TABLE1,
     OPT_COUNTS,
     OPT_PARTICLES,
+    OPT_LONG_STEPS,
+    OPT_SWEEP_STEPS,
+    OPT_SAMPLE_EVERY,
+    OPT_SCENARIOS,
     OPT_HELP,
     OPT_VERSION
 };
@@ -111,7 +122,10 @@ enum opt_id {
 #define FOR_DEVICES (1u << BENCH_CMD_DEVICES)
 #define FOR_SWEEP (1u << BENCH_CMD_SWEEP)
 #define FOR_PARETO (1u << BENCH_CMD_PARETO)
-#define FOR_RUNS (FOR_SWEEP | FOR_PARETO)
+#define FOR_SKIP (1u << BENCH_CMD_SKIP)
+#define FOR_STRESS (1u << BENCH_CMD_STRESS)
+#define FOR_TIMED (FOR_SWEEP | FOR_PARETO | FOR_SKIP)
+#define FOR_RUNS (FOR_TIMED | FOR_STRESS)
 #define FOR_ALL (FOR_DEVICES | FOR_RUNS)
 
 struct opt_spec {
@@ -122,25 +136,31 @@ struct opt_spec {
 };
 
 /* pareto sweeps radius, sort and passes itself and runs its own methods, so
- * those options would be silently ignored there: they are refused instead. */
+ * those options would be silently ignored there: they are refused instead.
+ * Likewise skip (its cases set scene, method and sort) and stress (its
+ * scenarios set scene and step counts). */
 static const struct opt_spec opt_specs[] = {
     {"--device", OPT_DEVICE, 1, FOR_RUNS},
     {"--dims", OPT_DIMS, 1, FOR_RUNS},
-    {"--scene", OPT_SCENE, 1, FOR_RUNS},
-    {"--steps", OPT_STEPS, 1, FOR_RUNS},
-    {"--warmup", OPT_WARMUP, 1, FOR_RUNS},
+    {"--scene", OPT_SCENE, 1, FOR_SWEEP | FOR_PARETO},
+    {"--steps", OPT_STEPS, 1, FOR_TIMED},
+    {"--warmup", OPT_WARMUP, 1, FOR_TIMED},
     {"--seed", OPT_SEED, 1, FOR_RUNS},
     {"--csv", OPT_CSV, 1, FOR_ALL},
-    {"--method", OPT_METHOD, 1, FOR_SWEEP},
-    {"--radius", OPT_RADIUS, 1, FOR_SWEEP},
-    {"--sort", OPT_SORT, 1, FOR_SWEEP},
-    {"--passes", OPT_PASSES, 1, FOR_SWEEP},
+    {"--method", OPT_METHOD, 1, FOR_SWEEP | FOR_STRESS},
+    {"--radius", OPT_RADIUS, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS},
+    {"--sort", OPT_SORT, 1, FOR_SWEEP | FOR_STRESS},
+    {"--passes", OPT_PASSES, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS},
     {"--integrator", OPT_INTEGRATOR, 1, FOR_RUNS},
     {"-q", OPT_QUIET, 0, FOR_ALL},
     {"--quiet", OPT_QUIET, 0, FOR_ALL},
     {"--table1", OPT_TABLE1, 0, FOR_SWEEP},
     {"--counts", OPT_COUNTS, 1, FOR_SWEEP},
-    {"--particles", OPT_PARTICLES, 1, FOR_PARETO},
+    {"--particles", OPT_PARTICLES, 1, FOR_PARETO | FOR_SKIP | FOR_STRESS},
+    {"--long-steps", OPT_LONG_STEPS, 1, FOR_STRESS},
+    {"--sweep-steps", OPT_SWEEP_STEPS, 1, FOR_STRESS},
+    {"--sample-every", OPT_SAMPLE_EVERY, 1, FOR_STRESS},
+    {"--scenarios", OPT_SCENARIOS, 1, FOR_STRESS},
     {"-h", OPT_HELP, 0, FOR_ALL},
     {"--help", OPT_HELP, 0, FOR_ALL},
     {"--version", OPT_VERSION, 0, FOR_ALL},
@@ -286,13 +306,22 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
                                      (unsigned long)NGRID_MAX_PARTICLES);
         opt->particles = (uint32_t)v;
         return 0;
+    case OPT_LONG_STEPS: return parse_int_option(spec->name, value, 1, 100000000, &opt->long_steps);
+    case OPT_SWEEP_STEPS:
+        return parse_int_option(spec->name, value, 1, 100000000, &opt->sweep_steps);
+    case OPT_SAMPLE_EVERY:
+        return parse_int_option(spec->name, value, 1, 100000000, &opt->sample_every);
+    case OPT_SCENARIOS:
+        if (value[0] == '\0') return bench_usage_error("--scenarios needs scenario names");
+        opt->scenarios = value;
+        return 0;
     case OPT_HELP:
     case OPT_VERSION: return 0;
     }
     return 0;
 }
 
-static void set_defaults(bench_options *opt) {
+static void set_defaults(int command, bench_options *opt) {
     int i;
     memset(opt, 0, sizeof(*opt));
     opt->device = NULL;
@@ -311,7 +340,12 @@ static void set_defaults(bench_options *opt) {
     opt->integrator = NGRID_INTEGRATOR_EULER;
     for (i = SWEEP_MIN_LOG2; i <= SWEEP_MAX_LOG2; i++)
         opt->counts[opt->count_count++] = 1u << i;
-    opt->particles = DEFAULT_PARETO_PARTICLES;
+    opt->particles =
+        command == BENCH_CMD_STRESS ? DEFAULT_STRESS_PARTICLES : DEFAULT_PARETO_PARTICLES;
+    opt->long_steps = DEFAULT_LONG_STEPS;
+    opt->sweep_steps = DEFAULT_SWEEP_STEPS;
+    opt->sample_every = DEFAULT_SAMPLE_EVERY;
+    opt->scenarios = NULL;
 }
 
 static const struct opt_spec *find_spec(const char *name, size_t name_len) {
@@ -327,7 +361,7 @@ int bench_options_parse(int command, int argc, char **argv, bench_options *opt) 
     unsigned seen = 0; /* one bit per enum opt_id given */
     int i, asked = BENCH_PARSE_RUN;
 
-    set_defaults(opt);
+    set_defaults(command, opt);
     for (i = 0; i < argc; i++) {
         const char *arg = argv[i];
         const char *eq = strncmp(arg, "--", 2) == 0 ? strchr(arg, '=') : NULL;
@@ -373,6 +407,13 @@ int bench_options_parse(int command, int argc, char **argv, bench_options *opt) 
         seen |= 1u << spec->id;
     }
     if (asked != BENCH_PARSE_RUN) return asked;
+    opt->dims_given = (seen >> OPT_DIMS) & 1u;
+    opt->method_given = (seen >> OPT_METHOD) & 1u;
+    opt->integrator_given = (seen >> OPT_INTEGRATOR) & 1u;
+    if (command == BENCH_CMD_STRESS && opt->method_given && opt->method_count != 1) {
+        bench_usage_error("stress runs one method: --method ng, ug or brute");
+        return BENCH_PARSE_USAGE;
+    }
     if (opt->table1 && (seen & (1u << OPT_METHOD))) {
         bench_usage_error("--table1 always runs both ug and ng; drop --method");
         return BENCH_PARSE_USAGE;
@@ -385,7 +426,8 @@ void bench_print_help(void) {
            "\n"
            "Benchmarks the ngrid library (neighborhood grid against the uniform grid) and writes\n"
            "CSV; progress and messages go to stderr. Exit 0 on success, 1 on a run failure\n"
-           "(or when no row at all could be produced), 2 on a usage error.\n"
+           "(or when no row at all could be produced; stress: also when a row fails), 2 on a\n"
+           "usage error.\n"
            "\n"
            "Commands:\n"
            "  devices   list the OpenCL devices (index, platform, device, type, compute units,\n"
@@ -393,23 +435,29 @@ void bench_print_help(void) {
            "  sweep     step time and accuracy over particle counts, one row per (method, count)\n"
            "  pareto    step time against error at one count: radius 1..6 x {full, incremental\n"
            "            passes 1, incremental passes 2}, plus the exact uniform grid as reference\n"
+           "  skip      what skipping buys: each case's step time on the unskipped and on the\n"
+           "            skipping path, from the same state, and whether both end alike\n"
+           "  stress    numerical stability and bad input: one pass/fail row per scenario,\n"
+           "            integrator and dimension\n"
            "\n"
-           "Common options (sweep, pareto):\n"
+           "Common options (sweep, pareto, skip, stress unless said):\n"
            "  --device SPEC       device index, or a case-insensitive part of its platform or\n"
            "                      device name (default: $NGRID_DEVICE, else the first GPU,\n"
            "                      else the first device; see 'ngrid-bench devices')\n"
-           "  --dims 2|3          dimensions (default 3)\n"
-           "  --scene NAME        paper|random|clustered|dam (default paper)\n"
-           "  --steps N           timed steps per row, each waited for (default %d)\n"
-           "  --warmup N          untimed steps before them (default %d)\n"
+           "  --dims 2|3          dimensions (default 3; stress: both unless given)\n"
+           "  --scene NAME        paper|random|clustered|dam (default paper; sweep, pareto)\n"
+           "  --steps N           timed steps per row, each waited for (default %d; not stress)\n"
+           "  --warmup N          untimed steps before them (default %d; not stress)\n"
            "  --seed N            scene seed (default 1)\n"
-           "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's)\n"
+           "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's; stress:\n"
+           "                      all three unless given)\n"
            "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
            "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
            "  -h, --help          this text\n"
            "  --version           bench and library versions\n"
-           "\n"
-           "sweep options:\n"
+           "\n",
+           DEFAULT_STEPS, DEFAULT_WARMUP);
+    printf("sweep options:\n"
            "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
            "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
            "  --radius R          neighborhood-grid radius r, 1..8 (default 2, the library's;\n"
@@ -425,8 +473,91 @@ void bench_print_help(void) {
            "  pareto sets method, radius, sort and passes itself, so --method, --radius,\n"
            "  --sort and --passes are refused; its columns are sweep's plus\n"
            "  energy_drift,max_penetration.\n"
-           "\n"
-           "Times are wall ms per step with the queue drained (median and min over the timed\n"
+           "\n");
+    printf("skip options:\n"
+           "  --particles N       particle count (default 65536)\n"
+           "  --radius R          neighborhood-grid radius (default 2)\n"
+           "  --passes K          the settled pile's incremental passes (default 1)\n"
+           "  Columns: case,particles,ms_generic,ms_specialized,speedup,identical, then\n"
+           "  ms_organize_generic,ms_organize_specialized (device ms of the organize phase),\n"
+           "  recall_generic,recall_specialized, compare (the rule identical follows),\n"
+           "  max_abs_diff (largest |difference| of the final positions and velocities), detail.\n"
+           "  speedup = ms_generic / ms_specialized. All cases run the neighborhood grid, timed\n"
+           "  as sweep times them (warm-up untimed, median wall ms per drained step).\n"
+           "  Cases:\n"
+           "    all_on, no_gravity, no_walls (NGRID_PARAM_WALLS 0, an open box), no_collider\n"
+           "    (collider radius 0), pure_spring (damping and shear 0), minimal (no gravity,\n"
+           "    collider, damping, shear): the paper scene in --dims, generic kernels\n"
+           "    (NGRID_PARAM_SPECIALIZE 0) against specialized ones (1); identical: the final\n"
+           "    states bitwise equal.\n"
+           "    2d_vs_3d: the 2D paper scene run as dims=2 (ms_specialized) and embedded in a\n"
+           "    dims=3 sim at z = 0 with gravity and collider z 0 and the 2D radius\n"
+           "    (ms_generic); identical: x,y bitwise equal and z exactly 0 at the end.\n"
+           "    settled_pile: the paper scene stepped on the exact uniform grid until its\n"
+           "    kinetic energy is below 1e-3 of its peak (at most 2000 steps), that state\n"
+           "    written to both runs: full sort (ms_generic) against the incremental sort\n"
+           "    (ms_specialized).\n"
+           "    dam_incremental_1, _2: the dam collapse with the full sort (ms_generic) against\n"
+           "    the incremental sort with 1 and 2 passes (ms_specialized), timed after at least\n"
+           "    150 untimed steps so the timed steps fall in the collapse.\n"
+           "    The sort cases are identical \"within recall\": yes when the contact recalls\n"
+           "    at the end of the timed steps differ by at most 0.005 (two sorts may reach\n"
+           "    different, equally sorted lattices, so their states need not be bitwise equal).\n"
+           "  A closing line on stderr gives the best and median speedup of the feature cases\n"
+           "  and the pile's incremental organize time as a share of the full sort's.\n"
+           "\n");
+    printf("stress options:\n"
+           "  --particles N       particle count (default %u; coincident uses at most 1024)\n"
+           "  --method M          ng|ug|brute for the physics scenarios (default ug: exact, so\n"
+           "                      that a failure is the integrator's, not a missed contact's);\n"
+           "                      dam_incremental always runs ng\n"
+           "  --radius R, --sort S, --passes K   the neighborhood grid's, as for sweep\n"
+           "                      (dam_incremental's incremental sort uses --passes)\n"
+           "  --long-steps N      long_run steps (default %d; the stability issue asks 100000)\n"
+           "  --sweep-steps N     steps per dt_sweep trial (default %d)\n"
+           "  --sample-every N    steps between samples of the metrics (default %d; the issue\n"
+           "                      asks energy every 500: sampling more often is stricter)\n"
+           "  --scenarios A,B     run only these scenarios (default all)\n"
+           "  Columns: scenario,integrator,dims,particles,steps,time_step,result,nonfinite,\n"
+           "  escaped,max_penetration,energy_drift,detail, then method,radius_cells,sort,passes.\n"
+           "  nonfinite, escaped (particles outside the box) and max_penetration (R) are the\n"
+           "  largest sampled, energy_drift = (E_end - E_0) / |E_0| (total energy, unit masses).\n"
+           "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
+           "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
+           "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
+           "  SYMPLECTIC and VERLET the same physics in physical units, those values / 0.5\n"
+           "  (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep keeps that\n"
+           "  physics at every dt: the physical integrators keep their values and EULER gets\n"
+           "  them times dt, so all three integrate the same system.\n"
+           "  Scenarios (rows per dims, and per integrator except the last two):\n",
+           DEFAULT_STRESS_PARTICLES, DEFAULT_LONG_STEPS, DEFAULT_SWEEP_STEPS, DEFAULT_SAMPLE_EVERY);
+    fputs(""
+          "    long_run        paper scene, --long-steps steps: penetration < 0.5 R and total\n"
+          "                    energy <= E_0 + 1% of |E_0| at every sample\n"
+          "    dt_sweep        paper scene, dt = 0.125 * sqrt(2)^k up to 4, ascending, until\n"
+          "                    the first unstable one; stable: --sweep-steps steps, penetration\n"
+          "                    < 1 R; time_step = the largest stable dt; pass when that is >=\n"
+          "                    0.5, the default; detail lists the series\n"
+          "    coincident      1,024 particles at the box centre, gravity off (so that it judges\n"
+          "                    the separation, not a pile's weight), 1,000 steps: separated\n"
+          "                    (penetration < 1 R) at some sample within them\n"
+          "    compression     paper scene with R set so its lattice just fills the final box;\n"
+          "                    the box closes linearly to half its width over 2,000 steps\n"
+          "    injection       random scene at 5 x 2R/dt, even ids toward their nearest wall,\n"
+          "                    odd ids toward the centre, 1,000 steps\n"
+          "    dam_incremental the dam on ng with the incremental sort beside the full sort,\n"
+          "                    1,000 steps: recall within 0.005 of the full sort's at every\n"
+          "                    sample\n"
+          "    nan_state       NaN/+Inf in pos, -Inf/NaN in vel: each write_state rejected with\n"
+          "                    INVALID_ARG, read_state bitwise unchanged, and 10 steps later\n"
+          "                    equal to a sim that got no bad write\n"
+          "    param_bounds    every parameter just outside ngrid_param_bounds (integers lo-1,\n"
+          "                    hi+1; floats the next double outside, NaN, +-Inf), the wrong kind,\n"
+          "                    unknown parameters, a box no wider than 2R: each INVALID_ARG with\n"
+          "                    the value unchanged\n"
+          "\n",
+          stdout);
+    printf("Times are wall ms per step with the queue drained (median and min over the timed\n"
            "steps) and device phase medians. Recall and force error are measured against the\n"
            "exact method at the end of the timed steps. A method or metric this library build\n"
            "does not support is reported on stderr; its rows are left out, its fields empty.\n"
@@ -435,6 +566,7 @@ void bench_print_help(void) {
            "  ngrid-bench devices\n"
            "  ngrid-bench sweep --csv sweep.csv\n"
            "  ngrid-bench sweep --table1 --radius 4     # the paper's Table 1 setting\n"
-           "  ngrid-bench pareto --particles 65536 --csv pareto.csv\n",
-           DEFAULT_STEPS, DEFAULT_WARMUP);
+           "  ngrid-bench pareto --particles 65536 --csv pareto.csv\n"
+           "  ngrid-bench skip --csv skip.csv\n"
+           "  ngrid-bench stress --csv stress.csv       # exit 1 if a row fails\n");
 }

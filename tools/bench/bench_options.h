@@ -8,6 +8,8 @@
 #define BENCH_CMD_DEVICES 0
 #define BENCH_CMD_SWEEP 1
 #define BENCH_CMD_PARETO 2
+#define BENCH_CMD_SKIP 3
+#define BENCH_CMD_STRESS 4
 
 /* What bench_options_parse found: run, or answer --help / --version, or stop
  * on a usage error (already reported on stderr). */
@@ -37,7 +39,14 @@ typedef struct bench_options {
     int table1;                        /* sweep --table1 */
     uint32_t counts[BENCH_MAX_COUNTS]; /* sweep particle counts */
     int count_count;
-    uint32_t particles; /* pareto --particles */
+    uint32_t particles;    /* pareto, skip, stress --particles */
+    int dims_given;        /* --dims was given (stress: else both) */
+    int method_given;      /* --method was given */
+    int integrator_given;  /* --integrator was given (stress: else all three) */
+    int long_steps;        /* stress --long-steps */
+    int sweep_steps;       /* stress --sweep-steps */
+    int sample_every;      /* stress --sample-every */
+    const char *scenarios; /* stress --scenarios: names, comma-separated; NULL = all */
 } bench_options;
 
 /* Fills opt with the defaults of `command`, then parses argv[0..argc-1] (the

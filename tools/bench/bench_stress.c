@@ -1,0 +1,1212 @@
+/* ngrid-bench stress: numerical stability and bad input, one row per
+ * scenario, integrator and dimension, each judged pass or fail against the
+ * criteria of the stability issue (see the --help text, which states them). */
+#include "bench.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char stress_columns[] =
+    "scenario,integrator,dims,particles,steps,time_step,result,nonfinite,escaped,max_penetration,"
+    "energy_drift,detail,method,radius_cells,sort,passes";
+
+/* Scenarios, in run order. */
+enum scenario {
+    SC_LONG_RUN,
+    SC_DT_SWEEP,
+    SC_COINCIDENT,
+    SC_COMPRESSION,
+    SC_INJECTION,
+    SC_DAM,
+    SC_NAN_STATE,
+    SC_PARAM_BOUNDS,
+    SC_COUNT
+};
+
+static const char *const scenario_names[SC_COUNT] = {
+    "long_run",  "dt_sweep",        "coincident", "compression",
+    "injection", "dam_incremental", "nan_state",  "param_bounds"};
+
+/* The criteria (the stability issue's). */
+#define LONG_MAX_PENETRATION 0.5 /* R */
+#define LONG_ENERGY_RISE 0.01    /* of |E0| */
+#define STABLE_MAX_PENETRATION 1.0
+#define DAM_RECALL_TOLERANCE 0.005
+
+/* The time-step sweep: dt = DT_FIRST * DT_RATIO^k, ascending, until the
+ * first unstable dt or DT_LAST. */
+#define DT_FIRST 0.125
+#define DT_RATIO 1.4142135623730951
+#define DT_LAST 4.0
+
+#define COINCIDENT_PARTICLES 1024u
+#define COINCIDENT_STEPS 1000
+#define COMPRESSION_STEPS 2000
+#define INJECTION_STEPS 1000
+#define INJECTION_SPEED 5.0 /* times 2R/dt */
+#define DAM_STEPS 1000
+#define NAN_STEPS 10 /* before the bad writes, and again after them */
+
+/* ---- Physics per integrator ------------------------------------------- */
+
+/* The contact parameters in physical units: the library's defaults (the
+ * sample's impulse form at its time step) divided by that time step. EULER
+ * at time step dt gets them times dt, the same physics (the header's
+ * mapping); the physical integrators get them as they are. */
+struct physics {
+    double spring, damping, shear, attraction; /* physical */
+    double default_dt;
+};
+
+static const int contact_params[4] = {NGRID_PARAM_SPRING, NGRID_PARAM_DAMPING, NGRID_PARAM_SHEAR,
+                                      NGRID_PARAM_ATTRACTION};
+static const char *const contact_names[4] = {"spring", "damping", "shear", "attraction"};
+
+static int read_physics(ngrid_sim *sim, struct physics *ph) {
+    double v[4];
+    int status = ngrid_sim_get_param_f(sim, NGRID_PARAM_TIME_STEP, &ph->default_dt), k;
+    for (k = 0; k < 4 && status == NGRID_OK; k++)
+        status = ngrid_sim_get_param_f(sim, contact_params[k], &v[k]);
+    if (status != NGRID_OK) return status;
+    ph->spring = v[0] / ph->default_dt;
+    ph->damping = v[1] / ph->default_dt;
+    ph->shear = v[2] / ph->default_dt;
+    ph->attraction = v[3] / ph->default_dt;
+    return NGRID_OK;
+}
+
+/* Sets TIME_STEP and the contact parameters for the integrator at dt. */
+static int apply_physics(ngrid_sim *sim, int integrator, double dt, char *what, size_t cap) {
+    struct physics ph;
+    double v[4], scale;
+    int status = read_physics(sim, &ph), k;
+    if (status != NGRID_OK) {
+        snprintf(what, cap, "reading the default parameters");
+        return status;
+    }
+    scale = integrator == NGRID_INTEGRATOR_EULER ? dt : 1.0;
+    v[0] = ph.spring * scale;
+    v[1] = ph.damping * scale;
+    v[2] = ph.shear * scale;
+    v[3] = ph.attraction * scale;
+    status = ngrid_sim_set_param_f(sim, NGRID_PARAM_TIME_STEP, dt);
+    if (status != NGRID_OK) snprintf(what, cap, "setting time step=%g", dt);
+    for (k = 0; k < 4 && status == NGRID_OK; k++) {
+        status = ngrid_sim_set_param_f(sim, contact_params[k], v[k]);
+        if (status != NGRID_OK) snprintf(what, cap, "setting %s=%g", contact_names[k], v[k]);
+    }
+    return status;
+}
+
+/* ---- One run's set-up (the bench_config prepare hook) ---------------- */
+
+struct setup {
+    int integrator;
+    double dt;
+    int no_gravity;
+    int fill_final_box;      /* compression: R so the lattice just fills the half-width box */
+    int coincident;          /* every particle at the box centre */
+    int injection;           /* random positions, fast velocities */
+    double radius_used;      /* out: the particle radius */
+    double box_min, box_max; /* out: the box */
+};
+
+static int set_f(ngrid_sim *sim, int param, double value, const char *name, char *what,
+                 size_t cap) {
+    int status = ngrid_sim_set_param_f(sim, param, value);
+    if (status != NGRID_OK) snprintf(what, cap, "setting %s=%g", name, value);
+    return status;
+}
+
+/* The smallest side s with s^dims >= n: the paper scene's lattice. */
+static uint32_t lattice_side(uint32_t n, int dims) {
+    uint32_t s = 1;
+    while ((dims == 3 ? (uint64_t)s * s * s : (uint64_t)s * s) < n)
+        s++;
+    return s;
+}
+
+/* Fast velocities: even ids toward their nearest wall, odd ids toward the
+ * centre of the box (so across one another). */
+static void injection_velocities(const float *pos, float *vel, uint32_t n, int dims, double box_min,
+                                 double box_max, double speed) {
+    const double centre = 0.5 * (box_min + box_max);
+    uint32_t i;
+    int a;
+    for (i = 0; i < n; i++) {
+        const float *p = pos + (size_t)i * dims;
+        float *v = vel + (size_t)i * dims;
+        for (a = 0; a < dims; a++)
+            v[a] = 0.0f;
+        if (i % 2 == 0) {
+            int best = 0;
+            double best_gap = 1e300, sign = 1.0;
+            for (a = 0; a < dims; a++) {
+                double lo = p[a] - box_min, hi = box_max - p[a];
+                if (lo < best_gap) best_gap = lo, best = a, sign = -1.0;
+                if (hi < best_gap) best_gap = hi, best = a, sign = 1.0;
+            }
+            v[best] = (float)(sign * speed);
+        } else {
+            double len = 0.0;
+            for (a = 0; a < dims; a++)
+                len += (centre - p[a]) * (centre - p[a]);
+            len = sqrt(len);
+            for (a = 0; a < dims; a++)
+                v[a] = len > 0 ? (float)(speed * (centre - p[a]) / len) : 0.0f;
+            if (len == 0) v[0] = (float)speed;
+        }
+    }
+}
+
+static int write_special_state(ngrid_sim *sim, struct setup *su, uint32_t n, int dims, char *what,
+                               size_t cap) {
+    const size_t values = (size_t)n * dims;
+    float *pos = calloc(values, sizeof(float)), *vel = calloc(values, sizeof(float));
+    int status = NGRID_OK;
+    size_t i;
+    if (!pos || !vel) {
+        free(pos);
+        free(vel);
+        snprintf(what, cap, "allocating the state");
+        return NGRID_ERR_OUT_OF_MEMORY;
+    }
+    if (su->coincident) {
+        for (i = 0; i < values; i++)
+            pos[i] = (float)(0.5 * (su->box_min + su->box_max));
+    } else {
+        /* The random scene as loaded, with fast velocities added. */
+        status = ngrid_sim_read_state(sim, pos, NULL, n);
+        if (status != NGRID_OK) snprintf(what, cap, "reading the scene");
+        injection_velocities(pos, vel, n, dims, su->box_min, su->box_max,
+                             INJECTION_SPEED * 2.0 * su->radius_used / su->dt);
+    }
+    if (status == NGRID_OK) {
+        status = ngrid_sim_write_state(sim, pos, vel, n);
+        if (status != NGRID_OK) snprintf(what, cap, "writing the state");
+    }
+    free(pos);
+    free(vel);
+    return status;
+}
+
+struct hook_user {
+    struct setup *su;
+    uint32_t particles;
+    int dims;
+};
+
+static int prepare(ngrid_sim *sim, void *user, char *what, size_t cap) {
+    struct hook_user *hu = user;
+    struct setup *su = hu->su;
+    int status = apply_physics(sim, su->integrator, su->dt, what, cap);
+    if (status == NGRID_OK && su->no_gravity) {
+        status = set_f(sim, NGRID_PARAM_GRAVITY_X, 0.0, "gravity x", what, cap);
+        if (status == NGRID_OK)
+            status = set_f(sim, NGRID_PARAM_GRAVITY_Y, 0.0, "gravity y", what, cap);
+        if (status == NGRID_OK)
+            status = set_f(sim, NGRID_PARAM_GRAVITY_Z, 0.0, "gravity z", what, cap);
+    }
+    if (status == NGRID_OK) {
+        status = ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MIN, &su->box_min);
+        if (status == NGRID_OK)
+            status = ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, &su->box_max);
+        if (status != NGRID_OK) snprintf(what, cap, "reading the box");
+    }
+    if (status == NGRID_OK && su->fill_final_box) {
+        /* The lattice of side s at spacing 2R just fills the final box. */
+        double width = 0.5 * (su->box_max - su->box_min);
+        double r = width / (2.0 * lattice_side(hu->particles, hu->dims));
+        status = set_f(sim, NGRID_PARAM_PARTICLE_RADIUS, r, "particle radius", what, cap);
+        if (status == NGRID_OK) {
+            /* The scene was laid out with the old radius: lay it out again. */
+            status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1);
+            if (status != NGRID_OK) snprintf(what, cap, "reloading the scene");
+        }
+    }
+    if (status == NGRID_OK) {
+        status = ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, &su->radius_used);
+        if (status != NGRID_OK) snprintf(what, cap, "reading the particle radius");
+    }
+    if (status == NGRID_OK && (su->coincident || su->injection))
+        status = write_special_state(sim, su, hu->particles, hu->dims, what, cap);
+    return status;
+}
+
+/* ---- Watching a run --------------------------------------------------- */
+
+struct sample {
+    double nonfinite, escaped, penetration, energy;
+};
+
+static const int sample_metrics[4] = {NGRID_METRIC_NONFINITE, NGRID_METRIC_ESCAPED,
+                                      NGRID_METRIC_MAX_PENETRATION, NGRID_METRIC_TOTAL_ENERGY};
+static const char *const sample_names[4] = {"nonfinite", "escaped", "max_penetration",
+                                            "total energy"};
+
+static int take_sample(ngrid_sim *sim, struct sample *x, char *what, size_t cap) {
+    double v[4];
+    int k, status = NGRID_OK;
+    for (k = 0; k < 4 && status == NGRID_OK; k++) {
+        status = ngrid_sim_measure(sim, sample_metrics[k], &v[k]);
+        if (status != NGRID_OK) snprintf(what, cap, "measuring %s", sample_names[k]);
+    }
+    x->nonfinite = v[0];
+    x->escaped = v[1];
+    x->penetration = v[2];
+    x->energy = v[3];
+    return status;
+}
+
+/* What a run must keep to, checked at every sample. */
+struct criteria {
+    double max_penetration; /* > 0: penetration must stay below it (R) */
+    int energy;             /* energy must stay below E0 + LONG_ENERGY_RISE |E0| */
+    int stop_on_fail;       /* stop at the first violation (a sweep trial) */
+};
+
+/* What the samples showed. */
+struct watch {
+    struct sample first, last;
+    double max_nonfinite, max_escaped, max_penetration, max_energy;
+    int max_energy_step, max_penetration_step;
+    int steps_run;
+    int failed;       /* a criterion was violated */
+    char reason[160]; /* the first violation */
+    int samples;
+};
+
+static double energy_limit(const struct watch *w) {
+    return w->first.energy + LONG_ENERGY_RISE * fabs(w->first.energy);
+}
+
+static void watch_add(struct watch *w, const struct sample *x, int step, const struct criteria *c) {
+    if (w->samples++ == 0) {
+        w->first = *x;
+        w->max_energy = x->energy;
+        w->max_nonfinite = w->max_escaped = 0;
+        w->max_penetration = x->penetration;
+    }
+    w->last = *x;
+    w->steps_run = step;
+    if (x->nonfinite > w->max_nonfinite) w->max_nonfinite = x->nonfinite;
+    if (x->escaped > w->max_escaped) w->max_escaped = x->escaped;
+    if (!(x->penetration <= w->max_penetration)) {
+        w->max_penetration = x->penetration;
+        w->max_penetration_step = step;
+    }
+    if (!(x->energy <= w->max_energy)) {
+        w->max_energy = x->energy;
+        w->max_energy_step = step;
+    }
+    if (w->failed) return;
+    if (x->nonfinite > 0) {
+        snprintf(w->reason, sizeof(w->reason), "%.0f non-finite particles at step %d", x->nonfinite,
+                 step);
+        w->failed = 1;
+    } else if (x->escaped > 0) {
+        snprintf(w->reason, sizeof(w->reason), "%.0f escaped at step %d", x->escaped, step);
+        w->failed = 1;
+    } else if (c->max_penetration > 0 && !(x->penetration < c->max_penetration)) {
+        snprintf(w->reason, sizeof(w->reason), "penetration %.3g R at step %d (limit %g R)",
+                 x->penetration, step, c->max_penetration);
+        w->failed = 1;
+    } else if (c->energy && !(x->energy <= energy_limit(w))) {
+        snprintf(w->reason, sizeof(w->reason),
+                 "energy %.6g at step %d above start %.6g + %g%% of |start|", x->energy, step,
+                 w->first.energy, 100.0 * LONG_ENERGY_RISE);
+        w->failed = 1;
+    }
+}
+
+static double relative_change(double e0, double e1) {
+    if (e0 == e1) return 0.0;
+    return (e1 - e0) / fabs(e0);
+}
+
+/* Called before each step when set (the run then steps one at a time). */
+typedef int (*step_fn)(ngrid_sim *sim, int step, int steps, void *user, char *what, size_t cap);
+
+struct stress;
+
+/* Steps sim `steps` times, sampling at 0, every `every` steps and at the
+ * end; stops early when the criteria say so or a sample is non-finite. */
+static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
+                       step_fn per_step, void *user, struct watch *w, char *what, size_t cap);
+
+/* ---- The subcommand's state ------------------------------------------- */
+
+struct stress {
+    bench_session s;
+    const bench_options *opt;
+    int method; /* for the physics scenarios */
+    int rows_failed;
+    double euler_dt[4]; /* the sweep's largest stable dt per dims, euler's; 0 unknown */
+};
+
+static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
+                       step_fn per_step, void *user, struct watch *w, char *what, size_t cap) {
+    const int every = st->opt->sample_every;
+    struct sample x;
+    int done = 0, status;
+    memset(w, 0, sizeof(*w));
+    status = take_sample(sim, &x, what, cap);
+    if (status == NGRID_OK) watch_add(w, &x, 0, c);
+    while (status == NGRID_OK && done < steps) {
+        int chunk = steps - done < every ? steps - done : every, k;
+        if (per_step) {
+            for (k = 0; k < chunk && status == NGRID_OK; k++) {
+                status = per_step(sim, done + k, steps, user, what, cap);
+                if (status == NGRID_OK) {
+                    status = ngrid_sim_step(sim, 1);
+                    if (status != NGRID_OK) snprintf(what, cap, "ngrid_sim_step");
+                }
+            }
+        } else {
+            status = ngrid_sim_step(sim, (uint32_t)chunk);
+            if (status != NGRID_OK) snprintf(what, cap, "ngrid_sim_step");
+        }
+        if (status == NGRID_OK) {
+            status = ngrid_sim_finish(sim);
+            if (status != NGRID_OK) snprintf(what, cap, "ngrid_sim_finish");
+        }
+        done += chunk;
+        if (status == NGRID_OK) status = take_sample(sim, &x, what, cap);
+        if (status != NGRID_OK) break;
+        watch_add(w, &x, done, c);
+        bench_progress_tick(&st->s.progress, done, steps);
+        if (x.nonfinite > 0 || (w->failed && c->stop_on_fail)) break;
+    }
+    return status;
+}
+
+/* ---- Rows ------------------------------------------------------------- */
+
+struct row {
+    const char *scenario;
+    int integrator; /* 0: "-" */
+    int dims;
+    uint32_t particles;
+    int steps;
+    double time_step; /* <= 0: empty */
+    int pass;
+    int has_metrics;
+    double nonfinite, escaped, penetration;
+    int has_drift;
+    double drift;
+    char detail[768];
+    int method, radius, sort, passes; /* method 0: "-" */
+};
+
+static void write_row(struct stress *st, const struct row *r) {
+    bench_csv *w = &st->s.csv;
+    int lattice = r->method && bench_method_has_lattice(r->method);
+    bench_csv_token(w, r->scenario);
+    bench_csv_token(w, r->integrator ? bench_integrator_name(r->integrator) : "-");
+    bench_csv_int(w, r->dims);
+    bench_csv_int(w, r->particles);
+    bench_csv_int(w, r->steps);
+    if (r->time_step > 0)
+        bench_csv_real(w, r->time_step, BENCH_DIGITS);
+    else
+        bench_csv_empty(w);
+    bench_csv_token(w, r->pass ? "pass" : "fail");
+    if (r->has_metrics) {
+        bench_csv_real(w, r->nonfinite, BENCH_DIGITS);
+        bench_csv_real(w, r->escaped, BENCH_DIGITS);
+        bench_csv_real(w, r->penetration, BENCH_DIGITS);
+    } else {
+        bench_csv_empty(w);
+        bench_csv_empty(w);
+        bench_csv_empty(w);
+    }
+    if (r->has_drift)
+        bench_csv_real(w, r->drift, BENCH_ERROR_DIGITS);
+    else
+        bench_csv_empty(w);
+    bench_csv_text(w, r->detail);
+    bench_csv_token(w, r->method ? bench_method_name(r->method) : "-");
+    if (lattice)
+        bench_csv_int(w, r->radius);
+    else
+        bench_csv_token(w, "-");
+    bench_csv_token(w, lattice ? bench_sort_name(r->sort) : "-");
+    if (lattice && r->sort == NGRID_SORT_INCREMENTAL)
+        bench_csv_int(w, r->passes);
+    else
+        bench_csv_token(w, "-");
+    bench_csv_end_row(w);
+    st->s.rows_written++;
+    if (!r->pass) st->rows_failed++;
+}
+
+static void row_init(struct row *r, const char *scenario, int integrator, int dims,
+                     uint32_t particles, const bench_config *cfg) {
+    memset(r, 0, sizeof(*r));
+    r->scenario = scenario;
+    r->integrator = integrator;
+    r->dims = dims;
+    r->particles = particles;
+    if (cfg) {
+        r->method = cfg->method;
+        r->radius = cfg->radius;
+        r->sort = cfg->sort;
+        r->passes = cfg->passes;
+    }
+}
+
+static void row_from_watch(struct row *r, const struct watch *w) {
+    r->has_metrics = 1;
+    r->nonfinite = w->max_nonfinite;
+    r->escaped = w->max_escaped;
+    r->penetration = w->max_penetration;
+    r->steps = w->steps_run;
+    /* Relative to |E0|: undefined when the run starts at zero energy. */
+    r->has_drift = isfinite(w->last.energy) && isfinite(w->first.energy) && w->first.energy != 0;
+    r->drift = relative_change(w->first.energy, w->last.energy);
+}
+
+static void row_done(struct stress *st, const struct row *r) {
+    char summary[96];
+    write_row(st, r);
+    snprintf(summary, sizeof(summary), "%s", r->pass ? "pass" : "FAIL");
+    bench_progress_done(&st->s.progress, summary, 1);
+}
+
+/* The config of one scenario's run (the physics scenarios' method). */
+static bench_config stress_config(const struct stress *st, int integrator, int dims, int scene,
+                                  uint32_t particles) {
+    bench_config cfg = bench_config_from_options(st->opt, st->method, particles);
+    cfg.integrator = integrator;
+    cfg.dims = dims;
+    cfg.scene = scene;
+    cfg.steps = 0;
+    cfg.warmup = 0;
+    return cfg;
+}
+
+/* Opens the run's sim with the set-up su; on failure reports the row as not
+ * produced and returns its status (the sim destroyed). */
+static int open_run(struct stress *st, bench_config *cfg, struct setup *su, struct hook_user *hu,
+                    const char *label, ngrid_sim **sim) {
+    char what[128];
+    int status;
+    hu->su = su;
+    hu->particles = cfg->particles;
+    hu->dims = cfg->dims;
+    cfg->prepare = prepare;
+    cfg->hook_user = hu;
+    status = bench_sim_open(&st->s, cfg, sim, what, sizeof(what));
+    if (status != NGRID_OK) {
+        bench_run_not_produced(&st->s, cfg->method, label, status, what);
+        bench_progress_done(&st->s.progress, "not produced", 0);
+        ngrid_sim_destroy(*sim);
+        *sim = NULL;
+    }
+    return status;
+}
+
+/* A run that failed after its sim was opened. */
+static void run_failed(struct stress *st, ngrid_sim *sim, int method, const char *label, int status,
+                       const char *what) {
+    bench_run_not_produced(&st->s, method, label, status, what);
+    bench_progress_done(&st->s.progress, "not produced", 0);
+    ngrid_sim_destroy(sim);
+}
+
+static void label_of(char *buf, size_t cap, int scenario, int integrator, int dims) {
+    snprintf(buf, cap, "%s %s %dD", scenario_names[scenario],
+             integrator ? bench_integrator_name(integrator) : "-", dims);
+}
+
+/* ---- The physics scenarios --------------------------------------------- */
+
+static void long_run(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu;
+    struct criteria c = {LONG_MAX_PENETRATION, 1, 0};
+    struct watch w;
+    struct row r;
+    ngrid_sim *sim;
+    char label[96], what[128] = "";
+    int status;
+
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = 0.5;
+    label_of(label, sizeof(label), SC_LONG_RUN, integrator, dims);
+    bench_progress_row(&st->s.progress, label, (double)st->opt->long_steps * n);
+    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    status = run_watched(st, sim, st->opt->long_steps, &c, NULL, NULL, &w, what, sizeof(what));
+    if (status != NGRID_OK) {
+        run_failed(st, sim, cfg.method, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_LONG_RUN], integrator, dims, n, &cfg);
+    row_from_watch(&r, &w);
+    r.time_step = su.dt;
+    r.pass = !w.failed && w.steps_run == st->opt->long_steps;
+    snprintf(r.detail, sizeof(r.detail),
+             "%s%spaper scene; max penetration %.3g R at step %d (limit < %g R); energy max "
+             "%+.3g%% of |E0| at step %d (limit +%g%%), end %+.3g%%; sampled every %d steps",
+             w.failed ? w.reason : "", w.failed ? "; " : "", w.max_penetration,
+             w.max_penetration_step, LONG_MAX_PENETRATION,
+             100.0 * relative_change(w.first.energy, w.max_energy), w.max_energy_step,
+             100.0 * LONG_ENERGY_RISE, 100.0 * r.drift, st->opt->sample_every);
+    ngrid_sim_destroy(sim);
+    row_done(st, &r);
+}
+
+/* One dt of the sweep: 0 stable, 1 not, or a negative status (reported). */
+static int sweep_trial(struct stress *st, int integrator, int dims, double dt, const char *label,
+                       struct watch *w, bench_config *cfg_out) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu;
+    struct criteria c = {STABLE_MAX_PENETRATION, 0, 1};
+    ngrid_sim *sim;
+    char what[128] = "";
+    int status;
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = dt;
+    hu.su = &su;
+    hu.particles = n;
+    hu.dims = dims;
+    cfg.prepare = prepare;
+    cfg.hook_user = &hu;
+    *cfg_out = cfg;
+    status = bench_sim_open(&st->s, &cfg, &sim, what, sizeof(what));
+    if (status == NGRID_OK)
+        status = run_watched(st, sim, st->opt->sweep_steps, &c, NULL, NULL, w, what, sizeof(what));
+    if (status != NGRID_OK) {
+        run_failed(st, sim, cfg.method, label, status, what);
+        return status;
+    }
+    ngrid_sim_destroy(sim);
+    return w->failed || w->steps_run < st->opt->sweep_steps ? 1 : 0;
+}
+
+static void dt_sweep(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    struct watch w, best_w;
+    struct row r;
+    bench_config cfg;
+    char label[96], series[512] = "", first_fail[200] = "";
+    double dt, best = 0.0;
+    int k, outcome = 0;
+    size_t used;
+
+    label_of(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
+    bench_progress_row(&st->s.progress, label, 8.0 * st->opt->sweep_steps * n);
+    memset(&best_w, 0, sizeof(best_w));
+    for (k = 0, dt = DT_FIRST; dt <= DT_LAST * 1.0001; k++, dt = DT_FIRST * pow(DT_RATIO, k)) {
+        outcome = sweep_trial(st, integrator, dims, dt, label, &w, &cfg);
+        if (outcome < 0) return; /* reported, and the row not produced */
+        used = strlen(series);
+        snprintf(series + used, sizeof(series) - used, "%s%.4g %s", used ? ", " : "", dt,
+                 outcome == 0 ? "ok" : "FAIL");
+        if (outcome != 0) {
+            snprintf(first_fail, sizeof(first_fail), "%.4g: %s", dt,
+                     w.reason[0] ? w.reason : "stopped early");
+            break;
+        }
+        best = dt;
+        best_w = w;
+    }
+    row_init(&r, scenario_names[SC_DT_SWEEP], integrator, dims, n, &cfg);
+    if (best > 0) row_from_watch(&r, &best_w); /* the metrics of the largest stable dt */
+    r.steps = st->opt->sweep_steps;
+    r.time_step = best;
+    /* Stable at the library's default time step at least. */
+    r.pass = best >= 0.5;
+    if (integrator == NGRID_INTEGRATOR_EULER) st->euler_dt[dims] = best;
+    used = (size_t)snprintf(r.detail, sizeof(r.detail),
+                            "largest stable dt %.4g (stable: %d steps, 0 non-finite, 0 escaped, "
+                            "penetration < %g R; same physics at every dt); tried %s",
+                            best, st->opt->sweep_steps, STABLE_MAX_PENETRATION, series);
+    if (first_fail[0] && used < sizeof(r.detail))
+        used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; first unstable %s",
+                                 first_fail);
+    if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
+        snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
+                 best / st->euler_dt[dims]);
+    row_done(st, &r);
+}
+
+static void coincident(struct stress *st, int integrator, int dims) {
+    const uint32_t n =
+        st->opt->particles < COINCIDENT_PARTICLES ? st->opt->particles : COINCIDENT_PARTICLES;
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu;
+    struct criteria c = {0.0, 0, 0};
+    struct watch w;
+    struct sample x;
+    struct row r;
+    ngrid_sim *sim;
+    char label[96], what[128] = "";
+    int status, separated_at = -1, done = 0;
+
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = 0.5;
+    su.no_gravity = 1;
+    su.coincident = 1;
+    label_of(label, sizeof(label), SC_COINCIDENT, integrator, dims);
+    bench_progress_row(&st->s.progress, label, (double)COINCIDENT_STEPS * n);
+    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    /* Sample by sample, to see when they separate. */
+    memset(&w, 0, sizeof(w));
+    status = take_sample(sim, &x, what, sizeof(what));
+    if (status == NGRID_OK) watch_add(&w, &x, 0, &c);
+    while (status == NGRID_OK && done < COINCIDENT_STEPS && x.nonfinite == 0) {
+        int chunk = COINCIDENT_STEPS - done < st->opt->sample_every ? COINCIDENT_STEPS - done
+                                                                    : st->opt->sample_every;
+        status = ngrid_sim_step(sim, (uint32_t)chunk);
+        if (status == NGRID_OK) status = ngrid_sim_finish(sim);
+        if (status != NGRID_OK) snprintf(what, sizeof(what), "ngrid_sim_step");
+        done += chunk;
+        if (status == NGRID_OK) status = take_sample(sim, &x, what, sizeof(what));
+        if (status != NGRID_OK) break;
+        watch_add(&w, &x, done, &c);
+        if (separated_at < 0 && x.penetration < STABLE_MAX_PENETRATION) separated_at = done;
+        bench_progress_tick(&st->s.progress, done, COINCIDENT_STEPS);
+    }
+    if (status != NGRID_OK) {
+        run_failed(st, sim, cfg.method, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_COINCIDENT], integrator, dims, n, &cfg);
+    row_from_watch(&r, &w);
+    r.penetration = w.last.penetration;
+    r.time_step = su.dt;
+    r.pass = !w.failed && separated_at >= 0 && w.steps_run == COINCIDENT_STEPS;
+    if (separated_at >= 0)
+        snprintf(r.detail, sizeof(r.detail),
+                 "%s%sall %u at one point, gravity off; separated (penetration < %g R) at step "
+                 "%d; penetration at the end %.3g R (shown)",
+                 w.failed ? w.reason : "", w.failed ? "; " : "", n, STABLE_MAX_PENETRATION,
+                 separated_at, w.last.penetration);
+    else
+        snprintf(r.detail, sizeof(r.detail),
+                 "%s%sall %u at one point, gravity off; not separated (penetration < %g R) within "
+                 "%d steps: least penetration sampled %.3g R",
+                 w.failed ? w.reason : "", w.failed ? "; " : "", n, STABLE_MAX_PENETRATION,
+                 COINCIDENT_STEPS, w.last.penetration);
+    ngrid_sim_destroy(sim);
+    row_done(st, &r);
+}
+
+struct shrink {
+    double lo0, hi0; /* the box at the start */
+};
+
+/* The box closes linearly, symmetric about its centre, to half its width at
+ * the last step. */
+static int shrink_box(ngrid_sim *sim, int step, int steps, void *user, char *what, size_t cap) {
+    const struct shrink *b = user;
+    double f = 0.25 * (double)(step + 1) / (double)steps; /* of the width, per side */
+    double width = b->hi0 - b->lo0;
+    int status = set_f(sim, NGRID_PARAM_BOX_MIN, b->lo0 + f * width, "box min", what, cap);
+    if (status == NGRID_OK)
+        status = set_f(sim, NGRID_PARAM_BOX_MAX, b->hi0 - f * width, "box max", what, cap);
+    return status;
+}
+
+static void compression(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu;
+    struct criteria c = {0.0, 0, 0};
+    struct shrink box;
+    struct watch w;
+    struct row r;
+    ngrid_sim *sim;
+    char label[96], what[128] = "";
+    int status;
+
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = 0.5;
+    su.fill_final_box = 1;
+    label_of(label, sizeof(label), SC_COMPRESSION, integrator, dims);
+    bench_progress_row(&st->s.progress, label, (double)COMPRESSION_STEPS * n);
+    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    box.lo0 = su.box_min;
+    box.hi0 = su.box_max;
+    status = run_watched(st, sim, COMPRESSION_STEPS, &c, shrink_box, &box, &w, what, sizeof(what));
+    if (status != NGRID_OK) {
+        run_failed(st, sim, cfg.method, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_COMPRESSION], integrator, dims, n, &cfg);
+    row_from_watch(&r, &w);
+    r.time_step = su.dt;
+    r.pass = !w.failed && w.steps_run == COMPRESSION_STEPS;
+    snprintf(r.detail, sizeof(r.detail),
+             "%s%spaper scene with R = %.4g (its lattice just fills the final box); box [%g, %g] "
+             "closed linearly to [%g, %g]; criteria 0 non-finite, 0 escaped; penetration at the "
+             "end %.3g R (not judged)",
+             w.failed ? w.reason : "", w.failed ? "; " : "", su.radius_used, box.lo0, box.hi0,
+             box.lo0 + 0.25 * (box.hi0 - box.lo0), box.hi0 - 0.25 * (box.hi0 - box.lo0),
+             w.last.penetration);
+    ngrid_sim_destroy(sim);
+    row_done(st, &r);
+}
+
+static void injection(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_RANDOM, n);
+    struct setup su;
+    struct hook_user hu;
+    struct criteria c = {0.0, 0, 0};
+    struct watch w;
+    struct row r;
+    ngrid_sim *sim;
+    char label[96], what[128] = "";
+    int status;
+
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = 0.5;
+    su.injection = 1;
+    label_of(label, sizeof(label), SC_INJECTION, integrator, dims);
+    bench_progress_row(&st->s.progress, label, (double)INJECTION_STEPS * n);
+    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    status = run_watched(st, sim, INJECTION_STEPS, &c, NULL, NULL, &w, what, sizeof(what));
+    if (status != NGRID_OK) {
+        run_failed(st, sim, cfg.method, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_INJECTION], integrator, dims, n, &cfg);
+    row_from_watch(&r, &w);
+    r.time_step = su.dt;
+    r.pass = !w.failed && w.steps_run == INJECTION_STEPS;
+    snprintf(r.detail, sizeof(r.detail),
+             "%s%srandom scene at speed %g x 2R/dt = %.4g: even ids toward their nearest wall, "
+             "odd ids toward the centre; criteria 0 non-finite, 0 escaped; max penetration "
+             "%.3g R at step %d (not judged)",
+             w.failed ? w.reason : "", w.failed ? "; " : "", INJECTION_SPEED,
+             INJECTION_SPEED * 2.0 * su.radius_used / su.dt, w.max_penetration,
+             w.max_penetration_step);
+    ngrid_sim_destroy(sim);
+    row_done(st, &r);
+}
+
+/* The dam on the neighborhood grid with the incremental sort, and beside it
+ * the same with the full sort, sample for sample. */
+static void dam(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg[2];
+    struct setup su[2];
+    struct hook_user hu[2];
+    ngrid_sim *sim[2] = {NULL, NULL};
+    struct criteria c = {0.0, 0, 0};
+    struct watch w;
+    struct sample x;
+    struct row r;
+    char label[96], what[128] = "";
+    double worst = 0.0, worst_inc = 0.0, worst_full = 0.0, rec[2] = {0.0, 0.0};
+    int status = NGRID_OK, k, done = 0, worst_step = 0;
+
+    label_of(label, sizeof(label), SC_DAM, integrator, dims);
+    bench_progress_row(&st->s.progress, label, 2.0 * DAM_STEPS * n);
+    for (k = 0; k < 2; k++) {
+        cfg[k] = stress_config(st, integrator, dims, NGRID_SCENE_DAM, n);
+        cfg[k].method = NGRID_METHOD_NEIGHBORHOOD_GRID;
+        cfg[k].sort = k == 0 ? NGRID_SORT_INCREMENTAL : NGRID_SORT_FULL;
+        memset(&su[k], 0, sizeof(su[k]));
+        su[k].integrator = integrator;
+        su[k].dt = 0.5;
+        if (open_run(st, &cfg[k], &su[k], &hu[k], label, &sim[k]) != NGRID_OK) {
+            ngrid_sim_destroy(sim[0]);
+            return;
+        }
+    }
+    memset(&w, 0, sizeof(w));
+    for (;;) {
+        for (k = 0; k < 2 && status == NGRID_OK; k++) {
+            status = ngrid_sim_measure(sim[k], NGRID_METRIC_CONTACT_RECALL, &rec[k]);
+            if (status != NGRID_OK) snprintf(what, sizeof(what), "measuring contact_recall");
+        }
+        if (status == NGRID_OK) status = take_sample(sim[0], &x, what, sizeof(what));
+        if (status != NGRID_OK) break;
+        watch_add(&w, &x, done, &c);
+        if (rec[1] - rec[0] > worst || done == 0) {
+            worst = rec[1] - rec[0];
+            worst_inc = rec[0];
+            worst_full = rec[1];
+            worst_step = done;
+        }
+        bench_progress_tick(&st->s.progress, done, DAM_STEPS);
+        if (done >= DAM_STEPS || x.nonfinite > 0) break;
+        {
+            int chunk =
+                DAM_STEPS - done < st->opt->sample_every ? DAM_STEPS - done : st->opt->sample_every;
+            for (k = 0; k < 2 && status == NGRID_OK; k++) {
+                status = ngrid_sim_step(sim[k], (uint32_t)chunk);
+                if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
+                if (status != NGRID_OK) snprintf(what, sizeof(what), "ngrid_sim_step");
+            }
+            done += chunk;
+        }
+        if (status != NGRID_OK) break;
+    }
+    if (status != NGRID_OK) {
+        ngrid_sim_destroy(sim[1]);
+        run_failed(st, sim[0], NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_DAM], integrator, dims, n, &cfg[0]);
+    row_from_watch(&r, &w);
+    r.time_step = 0.5;
+    r.pass = !w.failed && w.steps_run == DAM_STEPS && worst <= DAM_RECALL_TOLERANCE;
+    snprintf(r.detail, sizeof(r.detail),
+             "%s%sdam collapse, incremental sort beside the full sort; criteria 0 non-finite, 0 "
+             "escaped, recall within %g of the full sort's at every sample: worst %.4f vs %.4f "
+             "(%+.4f) at step %d, end %.4f vs %.4f; max penetration %.3g R (not judged: missed "
+             "contacts)",
+             w.failed ? w.reason : "", w.failed ? "; " : "", DAM_RECALL_TOLERANCE, worst_inc,
+             worst_full, worst_inc - worst_full, worst_step, rec[0], rec[1], w.max_penetration);
+    ngrid_sim_destroy(sim[0]);
+    ngrid_sim_destroy(sim[1]);
+    row_done(st, &r);
+}
+
+/* ---- Bad input ---------------------------------------------------------- */
+
+static int states_equal(const float *a, const float *b, size_t values) {
+    return memcmp(a, b, values * sizeof(float)) == 0;
+}
+
+static void nan_state(struct stress *st, int dims) {
+    const uint32_t n = st->opt->particles;
+    const size_t values = (size_t)n * dims;
+    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu[2];
+    ngrid_sim *sim[2] = {NULL, NULL};
+    float *pos = malloc(values * sizeof(float)), *vel = malloc(values * sizeof(float));
+    float *bad = malloc(values * sizeof(float)), *pos2 = malloc(values * sizeof(float));
+    float *vel2 = malloc(values * sizeof(float));
+    struct row r;
+    char label[96], what[128] = "", fails[400] = "";
+    const float nan = (float)NAN, inf = (float)INFINITY;
+    /* Which array gets the bad value, where, and what. */
+    struct {
+        int in_vel;
+        size_t at;
+        float value;
+        const char *name;
+    } cases[4];
+    int status = NGRID_OK, k, rejected = 0, unchanged = 0, twin_equal = 0;
+    double nf = 0, esc = 0, pen = 0;
+
+    cases[0].in_vel = 0, cases[0].at = 0, cases[0].value = nan, cases[0].name = "NaN in pos";
+    cases[1].in_vel = 0, cases[1].at = values - 1, cases[1].value = inf,
+    cases[1].name = "+Inf in pos";
+    cases[2].in_vel = 1, cases[2].at = values / 2, cases[2].value = -inf,
+    cases[2].name = "-Inf in vel";
+    cases[3].in_vel = 1, cases[3].at = values - 1, cases[3].value = nan,
+    cases[3].name = "NaN in vel";
+
+    memset(&su, 0, sizeof(su));
+    su.integrator = NGRID_INTEGRATOR_EULER;
+    su.dt = 0.5;
+    label_of(label, sizeof(label), SC_NAN_STATE, 0, dims);
+    bench_progress_row(&st->s.progress, label, 2.0 * NAN_STEPS * n);
+    if (!pos || !vel || !bad || !pos2 || !vel2) {
+        bench_progress_note(&st->s.progress, "%s: out of host memory", label);
+        st->s.runs_failed++;
+        goto done;
+    }
+    /* Two sims, the same scene and steps: the second gets no bad writes. */
+    for (k = 0; k < 2; k++) {
+        bench_config c = cfg;
+        if (open_run(st, &c, &su, &hu[k], label, &sim[k]) != NGRID_OK) goto done;
+        status = ngrid_sim_step(sim[k], NAN_STEPS);
+        if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
+        if (status != NGRID_OK) {
+            snprintf(what, sizeof(what), "ngrid_sim_step");
+            goto failed;
+        }
+    }
+    status = ngrid_sim_read_state(sim[0], pos, vel, n);
+    if (status != NGRID_OK) {
+        snprintf(what, sizeof(what), "reading the state");
+        goto failed;
+    }
+    for (k = 0; k < 4; k++) {
+        const float *src = cases[k].in_vel ? vel : pos;
+        int got;
+        memcpy(bad, src, values * sizeof(float));
+        bad[cases[k].at] = cases[k].value;
+        got = cases[k].in_vel ? ngrid_sim_write_state(sim[0], pos, bad, n)
+                              : ngrid_sim_write_state(sim[0], bad, vel, n);
+        status = ngrid_sim_read_state(sim[0], pos2, vel2, n);
+        if (status != NGRID_OK) {
+            snprintf(what, sizeof(what), "reading the state");
+            goto failed;
+        }
+        if (got == NGRID_ERR_INVALID_ARG) rejected++;
+        if (states_equal(pos, pos2, values) && states_equal(vel, vel2, values)) unchanged++;
+        if (got != NGRID_ERR_INVALID_ARG || !states_equal(pos, pos2, values) ||
+            !states_equal(vel, vel2, values)) {
+            size_t used = strlen(fails);
+            snprintf(fails + used, sizeof(fails) - used, "%s%s: %s%s", used ? "; " : "",
+                     cases[k].name,
+                     got == NGRID_ERR_INVALID_ARG ? "rejected" : ngrid_status_string(got),
+                     states_equal(pos, pos2, values) && states_equal(vel, vel2, values)
+                         ? ""
+                         : ", state changed");
+        }
+    }
+    /* Nothing hidden changed either: both sims step on alike. */
+    for (k = 0; k < 2 && status == NGRID_OK; k++) {
+        status = ngrid_sim_step(sim[k], NAN_STEPS);
+        if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
+    }
+    if (status == NGRID_OK) status = ngrid_sim_read_state(sim[0], pos, vel, n);
+    if (status == NGRID_OK) status = ngrid_sim_read_state(sim[1], pos2, vel2, n);
+    if (status != NGRID_OK) {
+        snprintf(what, sizeof(what), "stepping on after the bad writes");
+        goto failed;
+    }
+    twin_equal = states_equal(pos, pos2, values) && states_equal(vel, vel2, values);
+    status = ngrid_sim_measure(sim[0], NGRID_METRIC_NONFINITE, &nf);
+    if (status == NGRID_OK) status = ngrid_sim_measure(sim[0], NGRID_METRIC_ESCAPED, &esc);
+    if (status == NGRID_OK) status = ngrid_sim_measure(sim[0], NGRID_METRIC_MAX_PENETRATION, &pen);
+    if (status != NGRID_OK) {
+        snprintf(what, sizeof(what), "measuring");
+        goto failed;
+    }
+    row_init(&r, scenario_names[SC_NAN_STATE], 0, dims, n, &cfg);
+    r.steps = 2 * NAN_STEPS;
+    r.time_step = su.dt;
+    r.has_metrics = 1;
+    r.nonfinite = nf;
+    r.escaped = esc;
+    r.penetration = pen;
+    r.pass = rejected == 4 && unchanged == 4 && twin_equal && nf == 0;
+    snprintf(r.detail, sizeof(r.detail),
+             "%d of 4 bad writes (NaN/+Inf in pos, -Inf/NaN in vel) rejected with INVALID_ARG, "
+             "%d of 4 left the state bitwise unchanged; %d steps on, it %s a sim that got none%s%s",
+             rejected, unchanged, NAN_STEPS, twin_equal ? "equals" : "DIFFERS from",
+             fails[0] ? "; " : "", fails);
+    ngrid_sim_destroy(sim[0]);
+    ngrid_sim_destroy(sim[1]);
+    sim[0] = sim[1] = NULL;
+    row_done(st, &r);
+    goto done;
+failed:
+    ngrid_sim_destroy(sim[1]);
+    sim[1] = NULL;
+    run_failed(st, sim[0], cfg.method, label, status, what);
+    sim[0] = NULL;
+done:
+    ngrid_sim_destroy(sim[0]);
+    ngrid_sim_destroy(sim[1]);
+    free(pos);
+    free(vel);
+    free(bad);
+    free(pos2);
+    free(vel2);
+}
+
+/* The value a parameter holds, as a double either kind. */
+static int get_value(ngrid_sim *sim, int param, int is_int, double *out) {
+    int64_t i;
+    int status;
+    if (!is_int) return ngrid_sim_get_param_f(sim, param, out);
+    status = ngrid_sim_get_param_i(sim, param, &i);
+    *out = (double)i;
+    return status;
+}
+
+struct bounds_tally {
+    int tried, rejected, params;
+    char fails[512];
+};
+
+/* One value that must be refused with INVALID_ARG, the parameter unchanged. */
+static void expect_rejected(ngrid_sim *sim, int param, int is_int, int as_int, double value,
+                            struct bounds_tally *t) {
+    double before = 0, after = 0;
+    int got, ok;
+    get_value(sim, param, is_int, &before);
+    got = as_int ? ngrid_sim_set_param_i(sim, param, (int64_t)value)
+                 : ngrid_sim_set_param_f(sim, param, value);
+    get_value(sim, param, is_int, &after);
+    ok = got == NGRID_ERR_INVALID_ARG && memcmp(&before, &after, sizeof(before)) == 0;
+    t->tried++;
+    if (ok) {
+        t->rejected++;
+    } else {
+        size_t used = strlen(t->fails);
+        if (used + 80 < sizeof(t->fails))
+            snprintf(t->fails + used, sizeof(t->fails) - used, "%s%d=%.17g via set_param_%s: %s%s",
+                     used ? "; " : "", param, value, as_int ? "i" : "f", ngrid_status_string(got),
+                     memcmp(&before, &after, sizeof(before)) == 0 ? "" : ", value changed");
+    }
+}
+
+static void param_bounds(struct stress *st, int dims) {
+    const uint32_t n = st->opt->particles;
+    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
+    struct setup su;
+    struct hook_user hu;
+    struct bounds_tally t;
+    struct row r;
+    ngrid_sim *sim;
+    char label[96], what[128] = "";
+    int param, status;
+    double nf = 0, box_max = 0, radius = 0;
+
+    memset(&su, 0, sizeof(su));
+    memset(&t, 0, sizeof(t));
+    su.integrator = NGRID_INTEGRATOR_EULER;
+    su.dt = 0.5;
+    label_of(label, sizeof(label), SC_PARAM_BOUNDS, 0, dims);
+    bench_progress_row(&st->s.progress, label, (double)n);
+    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    /* Every parameter the library knows (integer ones are 1xx, float 2xx). */
+    for (param = 100; param < 300; param++) {
+        double lo, hi;
+        int is_int = param < 200;
+        if (ngrid_param_bounds(param, &lo, &hi) != NGRID_OK) continue;
+        t.params++;
+        if (is_int) {
+            expect_rejected(sim, param, 1, 1, lo - 1, &t);
+            expect_rejected(sim, param, 1, 1, hi + 1, &t);
+            expect_rejected(sim, param, 1, 0, lo, &t); /* the wrong kind */
+        } else {
+            expect_rejected(sim, param, 0, 0, nextafter(lo, -INFINITY), &t);
+            expect_rejected(sim, param, 0, 0, nextafter(hi, INFINITY), &t);
+            expect_rejected(sim, param, 0, 0, NAN, &t);
+            expect_rejected(sim, param, 0, 0, INFINITY, &t);
+            expect_rejected(sim, param, 0, 0, -INFINITY, &t);
+            expect_rejected(sim, param, 0, 1, 0, &t); /* the wrong kind */
+        }
+    }
+    /* Unknown parameters, and a box no wider than a particle (the header:
+     * BOX_MIN must stay below BOX_MAX). */
+    expect_rejected(sim, 99, 1, 1, 0, &t);
+    expect_rejected(sim, 299, 0, 0, 0, &t);
+    status = ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, &box_max);
+    if (status == NGRID_OK)
+        status = ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, &radius);
+    if (status == NGRID_OK) {
+        expect_rejected(sim, NGRID_PARAM_BOX_MIN, 0, 0, box_max, &t);
+        expect_rejected(sim, NGRID_PARAM_BOX_MIN, 0, 0, box_max - radius, &t);
+    }
+    /* And it still runs. */
+    if (status == NGRID_OK) status = ngrid_sim_step(sim, 1);
+    if (status == NGRID_OK) status = ngrid_sim_finish(sim);
+    if (status == NGRID_OK) status = ngrid_sim_measure(sim, NGRID_METRIC_NONFINITE, &nf);
+    if (status != NGRID_OK) {
+        snprintf(what, sizeof(what), "stepping after the rejected values");
+        run_failed(st, sim, cfg.method, label, status, what);
+        return;
+    }
+    row_init(&r, scenario_names[SC_PARAM_BOUNDS], 0, dims, n, &cfg);
+    r.steps = 1;
+    r.has_metrics = 0;
+    r.pass = t.rejected == t.tried && nf == 0;
+    snprintf(r.detail, sizeof(r.detail),
+             "%d of %d values rejected with INVALID_ARG and the parameter unchanged, over %d "
+             "parameters: lo-1 and hi+1 (integer), the next double outside [lo, hi], NaN, "
+             "+-Inf (float), the wrong kind, 2 unknown parameters, a box no wider than 2R%s%s",
+             t.rejected, t.tried, t.params, t.fails[0] ? "; not rejected: " : "", t.fails);
+    ngrid_sim_destroy(sim);
+    row_done(st, &r);
+}
+
+/* ---- Main ------------------------------------------------------------- */
+
+/* The scenarios asked for, one bit each; -1 after a usage error. */
+static int parse_scenarios(const char *text) {
+    int mask = 0, k;
+    const char *p = text;
+    if (!text) return (1 << SC_COUNT) - 1;
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        for (k = 0; k < SC_COUNT; k++)
+            if (strlen(scenario_names[k]) == len && strncmp(scenario_names[k], p, len) == 0) break;
+        if (k == SC_COUNT) {
+            bench_usage_error("unknown scenario '%.*s' in --scenarios: expected long_run, "
+                              "dt_sweep, coincident, compression, injection, dam_incremental, "
+                              "nan_state or param_bounds",
+                              (int)len, p);
+            return -1;
+        }
+        mask |= 1 << k;
+        if (!comma) return mask;
+        p = comma + 1;
+    }
+}
+
+int bench_stress_main(const bench_options *opt) {
+    static const int integrators[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
+                                       NGRID_INTEGRATOR_VERLET};
+    struct stress st;
+    int mask = parse_scenarios(opt->scenarios), dims_list[2], dims_count = 0, sc, d, i, code;
+    int rows = 0;
+
+    if (mask < 0) return 2;
+    memset(&st, 0, sizeof(st));
+    st.opt = opt;
+    st.method = opt->method_given ? opt->methods[0] : NGRID_METHOD_UNIFORM_GRID;
+    if (opt->dims_given) {
+        dims_list[dims_count++] = opt->dims;
+    } else {
+        dims_list[dims_count++] = 2;
+        dims_list[dims_count++] = 3;
+    }
+    for (sc = 0; sc < SC_COUNT; sc++) {
+        int per_integrator = sc != SC_NAN_STATE && sc != SC_PARAM_BOUNDS;
+        if (mask & (1 << sc))
+            rows += dims_count * (per_integrator ? (opt->integrator_given ? 1 : 3) : 1);
+    }
+    if (bench_session_open(&st.s, opt) != 0) return 1;
+    bench_progress_begin(&st.s.progress, opt->quiet, rows, (double)rows * opt->particles);
+    bench_csv_header(&st.s.csv, stress_columns);
+    for (sc = 0; sc < SC_COUNT; sc++) {
+        if (!(mask & (1 << sc))) continue;
+        for (d = 0; d < dims_count; d++) {
+            const int dims = dims_list[d];
+            if (sc == SC_NAN_STATE) {
+                nan_state(&st, dims);
+                continue;
+            }
+            if (sc == SC_PARAM_BOUNDS) {
+                param_bounds(&st, dims);
+                continue;
+            }
+            for (i = 0; i < 3; i++) {
+                const int integ = opt->integrator_given ? opt->integrator : integrators[i];
+                if (opt->integrator_given && i > 0) break;
+                switch (sc) {
+                case SC_LONG_RUN: long_run(&st, integ, dims); break;
+                case SC_DT_SWEEP: dt_sweep(&st, integ, dims); break;
+                case SC_COINCIDENT: coincident(&st, integ, dims); break;
+                case SC_COMPRESSION: compression(&st, integ, dims); break;
+                case SC_INJECTION: injection(&st, integ, dims); break;
+                default: dam(&st, integ, dims); break;
+                }
+            }
+        }
+    }
+    if (st.rows_failed > 0)
+        bench_progress_note(&st.s.progress, "%d row%s failed", st.rows_failed,
+                            st.rows_failed == 1 ? "" : "s");
+    code = bench_session_close(&st.s);
+    return st.rows_failed > 0 ? 1 : code;
+}
