@@ -252,8 +252,10 @@ double ngridi_random_unit(uint64_t *state);
 
 /* ---- CPU double-precision reference (reference.c) ---- */
 
-/* One step of the physics of cl/physics.cl (EULER integrator, sphere shape)
- * in double precision. Particle i is tested against the candidates
+/* One step of the physics of cl/physics.cl in double precision, as phys says:
+ * any integrator (with its kick: 0.5 on VERLET's first step), sphere or box
+ * shape, walls on or off, the collider when its radius is > 0. Particle i is
+ * tested against the candidates
  * cand[cand_start[i] .. cand_start[i+1]-1] (ids). pos/vel are n*dims, id
  * order, updated in place; counts (may be NULL) receives contacts per id.
  * Returns NGRID_OK or NGRID_ERR_OUT_OF_MEMORY. */

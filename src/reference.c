@@ -8,7 +8,8 @@
 
 static double dot(const double *a, const double *b, uint32_t dims) {
     double s = 0.0;
-    for (uint32_t k = 0; k < dims; k++) s += a[k] * b[k];
+    for (uint32_t k = 0; k < dims; k++)
+        s += a[k] * b[k];
     return s;
 }
 
@@ -22,49 +23,95 @@ static void coincident_direction(uint32_t id_a, uint32_t id_b, uint32_t dims, do
     double d[3] = {(double)(h & 1023u) - 511.5, (double)((h >> 10) & 1023u) - 511.5,
                    (double)((h >> 20) & 1023u) - 511.5};
     double len = sqrt(dot(d, d, dims)), sign = id_a < id_b ? 1.0 : -1.0;
-    for (uint32_t k = 0; k < dims; k++) n[k] = sign * d[k] / len;
+    for (uint32_t k = 0; k < dims; k++)
+        n[k] = sign * d[k] / len;
 }
 
-/* Adds the impulse on A from B (rel_pos = pB - pA, rel_vel = vB - vA). */
-static void add_pair_impulse(const ngridi_physics *P, uint32_t dims, const double *rel_pos,
-                             double dist, const double *rel_vel, double collide_dist,
-                             uint32_t id_a, uint32_t id_b, double *impulse) {
-    double n[3];
-    if (dist > 0.0)
-        for (uint32_t k = 0; k < dims; k++) n[k] = rel_pos[k] / dist;
+/* Narrow phase of shape_contact() in cl/physics.cl (rel_pos = pB - pA): spheres
+ * touch below collide_dist with the normal along rel_pos; axis-aligned boxes
+ * touch when they overlap on every axis, the normal along the axis of least
+ * overlap (largest separation, ties to the lowest axis) and *dist the
+ * separation on that axis. Returns 1 when touching. */
+static int shape_contact(const ngridi_physics *P, uint32_t dims, const double *rel_pos,
+                         double collide_dist, uint32_t id_a, uint32_t id_b, double *n,
+                         double *dist) {
+    if (P->shape == NGRID_SHAPE_BOX) {
+        double gap[3] = {0.0, 0.0, 0.0};
+        for (uint32_t k = 0; k < dims; k++) {
+            gap[k] = fabs(rel_pos[k]);
+            if (!(gap[k] < collide_dist)) return 0;
+        }
+        uint32_t axis = gap[1] > gap[0] ? 1 : 0;
+        if (dims == 3 && gap[2] > gap[axis]) axis = 2;
+        double along = rel_pos[axis], coincident[3];
+        coincident_direction(id_a, id_b, dims, coincident);
+        double sign =
+            along > 0.0 ? 1.0 : (along < 0.0 ? -1.0 : (coincident[0] >= 0.0 ? 1.0 : -1.0));
+        for (uint32_t k = 0; k < dims; k++)
+            n[k] = k == axis ? sign : 0.0;
+        *dist = fabs(along);
+        return 1;
+    }
+    double d = sqrt(dot(rel_pos, rel_pos, dims));
+    if (!(d < collide_dist)) return 0;
+    if (d > 0.0)
+        for (uint32_t k = 0; k < dims; k++)
+            n[k] = rel_pos[k] / d;
     else
         coincident_direction(id_a, id_b, dims, n);
+    *dist = d;
+    return 1;
+}
+
+/* Adds pair_push() of cl/physics.cl for a touching pair (rel_pos = pB - pA,
+ * rel_vel = vB - vA): an impulse for EULER, an acceleration otherwise. */
+static void add_pair_push(const ngridi_physics *P, uint32_t dims, const double *n, double dist,
+                          const double *rel_pos, const double *rel_vel, double collide_dist,
+                          double *push) {
     double normal_speed = dot(rel_vel, n, dims);
     for (uint32_t k = 0; k < dims; k++) {
         double tangential = rel_vel[k] - normal_speed * n[k];
-        impulse[k] += -P->spring * (collide_dist - dist) * n[k] + P->damping * rel_vel[k] +
-                      P->shear * tangential + P->attraction * rel_pos[k];
+        push[k] += -P->spring * (collide_dist - dist) * n[k] + P->damping * rel_vel[k] +
+                   P->shear * tangential + P->attraction * rel_pos[k];
     }
 }
 
+/* integrate_particle() of cl/physics.cl: collider, the integrator's velocity
+ * update (EULER: pushes as impulses; SYMPLECTIC_EULER and VERLET: as
+ * accelerations times dt; both scaled by the kick, 0.5 on VERLET's first
+ * step), gravity, global damping, the speed clamp, p += v*dt, the walls. */
 static void integrate(const ngridi_physics *P, uint32_t dims, uint32_t id, double *p, double *v,
                       const double *v_before, const double *impulse) {
-    double rel[3], rel_vel[3], collider_push[3] = {0, 0, 0};
-    for (uint32_t k = 0; k < dims; k++) {
-        rel[k] = P->collider[k] - p[k];
-        rel_vel[k] = -v_before[k];
+    double push[3] = {0.0, 0.0, 0.0};
+    for (uint32_t k = 0; k < dims; k++)
+        push[k] = impulse[k];
+    if (P->collider[3] > 0.0f) {
+        double rel[3], rel_vel[3], n[3], dist;
+        for (uint32_t k = 0; k < dims; k++) {
+            rel[k] = P->collider[k] - p[k];
+            rel_vel[k] = -v_before[k];
+        }
+        double reach = (double)P->radius + P->collider[3];
+        if (shape_contact(P, dims, rel, reach, id, 0xFFFFFFFFu, n, &dist))
+            add_pair_push(P, dims, n, dist, rel, rel_vel, reach, push);
     }
-    double dist = sqrt(dot(rel, rel, dims)), reach = (double)P->radius + P->collider[3];
-    if (dist < reach)
-        add_pair_impulse(P, dims, rel, dist, rel_vel, reach, id, 0xFFFFFFFFu, collider_push);
+    double kick = P->kick;
+    double scale = P->integrator == NGRID_INTEGRATOR_EULER ? kick : (double)P->time_step * kick;
     for (uint32_t k = 0; k < dims; k++) {
-        v[k] = v_before[k] + impulse[k] + collider_push[k];
-        v[k] += P->gravity[k] * (double)P->time_step;
+        v[k] = v_before[k] + push[k] * scale;
+        v[k] += P->gravity[k] * ((double)P->time_step * kick);
         v[k] *= P->global_damping;
     }
     if (P->max_speed > 0.0f) {
         double speed = sqrt(dot(v, v, dims));
         if (speed > P->max_speed)
-            for (uint32_t k = 0; k < dims; k++) v[k] *= P->max_speed / speed;
+            for (uint32_t k = 0; k < dims; k++)
+                v[k] *= P->max_speed / speed;
     }
     double hi = (double)P->box_max - P->radius, lo = (double)P->box_min + P->radius;
     for (uint32_t k = 0; k < dims; k++) {
         p[k] += v[k] * P->time_step;
+        if (!P->walls) continue;
         if (p[k] > hi) {
             p[k] = hi;
             v[k] *= P->boundary_damping;
@@ -93,10 +140,10 @@ int ngridi_reference_step(const ngridi_physics *phys, uint32_t dims, uint32_t n,
                 rel[k] = pos[(size_t)j * dims + k] - pos[(size_t)i * dims + k];
                 rel_vel[k] = vel[(size_t)j * dims + k] - vel[(size_t)i * dims + k];
             }
-            double dist = sqrt(dot(rel, rel, dims));
-            if (dist < collide_dist) {
-                add_pair_impulse(phys, dims, rel, dist, rel_vel, collide_dist, i, j,
-                                 &impulse[(size_t)i * dims]);
+            double normal[3], dist;
+            if (shape_contact(phys, dims, rel, collide_dist, i, j, normal, &dist)) {
+                add_pair_push(phys, dims, normal, dist, rel, rel_vel, collide_dist,
+                              &impulse[(size_t)i * dims]);
                 touching++;
             }
         }
