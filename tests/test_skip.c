@@ -2,16 +2,18 @@
  * - Specialized kernels (NGRID_PARAM_SPECIALIZE = 1) and the generic ones give
  *   the same bits after 50 steps, for every feature set (each feature off in
  *   turn, all off, box shape, each integrator, the incremental sort, another
- *   window radius), 2D and 3D.
+ *   window radius), 2D and 3D; also for parameter values that round to 0 in
+ *   float.
  * - The incremental sort does exactly SORT_PASSES odd-even passes per axis
  *   per step (checked cell by cell against a CPU emulation), so its device
  *   side skip only ever skips passes that would change nothing; under motion
  *   below the particle spacing per step it keeps the lattice sorted; once
  *   motion stops it converges to the sorted state and then stays bitwise
- *   still.
+ *   still; after a switch from the full sort it still runs its passes.
  * - write_state (and load_scene) always leave a fully sorted lattice.
  * - Switching kernel variants mid-run keeps the state: bitwise equal to a twin
- *   that never switched.
+ *   that never switched; setting a parameter to its current value (VERLET
+ *   included) changes nothing.
  * - A state at rest stays bitwise unchanged under the incremental sort. */
 #include "test_lattice.h"
 
