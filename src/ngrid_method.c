@@ -28,10 +28,13 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
     snprintf(buf, cap, "-DNG_DIMS=%u", sim->dims);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
+    /* Features from the values the kernels will see: floats, so that a
+     * double that rounds to 0 does not switch a term on. */
     const double *f = sim->fparam;
-#define FP(name) f[NGRID_PARAM_##name - 200]
+#define FP(name) ((float)f[NGRID_PARAM_##name - 200])
 #define IP(name) iparam[NGRID_PARAM_##name - 100]
-    int gravity = FP(GRAVITY_X) != 0 || FP(GRAVITY_Y) != 0 || (sim->dims == 3 && FP(GRAVITY_Z) != 0);
+    int gravity =
+        FP(GRAVITY_X) != 0 || FP(GRAVITY_Y) != 0 || (sim->dims == 3 && FP(GRAVITY_Z) != 0);
     append(buf, cap, " -DNG_SPECIALIZED -DNG_RADIUS=%d", (int)IP(NG_RADIUS));
     append(buf, cap, " -DNG_INTEGRATOR=%d", (int)IP(INTEGRATOR));
     append(buf, cap, " -DNG_SHAPE=%d", (int)IP(SHAPE));

@@ -187,7 +187,15 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     const ngridi_kernels *kernels;
     status = select_kernels(sim, next, &kernels);
     if (status != NGRID_OK) return status;
-    if (param == NGRID_PARAM_INTEGRATOR) sim->verlet_started = 0;
+    int64_t previous = sim->iparam[param - 100];
+    /* The incremental passes trust the flags only the incremental variant
+     * keeps: a change of sort makes the next passes look. */
+    if (param == NGRID_PARAM_SORT && value != previous) {
+        static const cl_uint dirty[3] = {1, 1, 1};
+        NGRIDI_CL(sim->ctx, clEnqueueWriteBuffer(sim->ctx->queue, sim->sort_flags, CL_TRUE, 0,
+                                                 sizeof dirty, dirty, 0, NULL, NULL));
+    }
+    if (param == NGRID_PARAM_INTEGRATOR && value != previous) sim->verlet_started = 0;
     memcpy(sim->iparam, next, sizeof next);
     sim->kernels = kernels;
     return NGRID_OK;
