@@ -16,6 +16,7 @@ add_executable(ngrid-bench
   bench/bench_pareto.c
   bench/bench_skip.c
   bench/bench_stress.c
+  bench/bench_stress_input.c
   bench/bench_devices.c
 )
 set_target_properties(ngrid-bench PROPERTIES

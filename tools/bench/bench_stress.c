@@ -1,7 +1,7 @@
 /* ngrid-bench stress: numerical stability and bad input, one row per
  * scenario, integrator and dimension, each judged pass or fail against the
  * criteria of the stability issue (see the --help text, which states them). */
-#include "bench.h"
+#include "bench_stress.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -12,20 +12,7 @@ static const char stress_columns[] =
     "scenario,integrator,dims,particles,steps,time_step,result,nonfinite,escaped,max_penetration,"
     "energy_drift,detail,method,radius_cells,sort,passes";
 
-/* Scenarios, in run order. */
-enum scenario {
-    SC_LONG_RUN,
-    SC_DT_SWEEP,
-    SC_COINCIDENT,
-    SC_COMPRESSION,
-    SC_INJECTION,
-    SC_DAM,
-    SC_NAN_STATE,
-    SC_PARAM_BOUNDS,
-    SC_COUNT
-};
-
-static const char *const scenario_names[SC_COUNT] = {
+const char *const stress_scenario_names[SC_COUNT] = {
     "long_run",  "dt_sweep",        "coincident", "compression",
     "injection", "dam_incremental", "nan_state",  "param_bounds"};
 
@@ -47,7 +34,6 @@ static const char *const scenario_names[SC_COUNT] = {
 #define INJECTION_STEPS 1000
 #define INJECTION_SPEED 5.0 /* times 2R/dt */
 #define DAM_STEPS 1000
-#define NAN_STEPS 10 /* before the bad writes, and again after them */
 
 /* ---- Physics per integrator ------------------------------------------- */
 
@@ -102,17 +88,6 @@ static int apply_physics(ngrid_sim *sim, int integrator, double dt, char *what, 
 
 /* ---- One run's set-up (the bench_config prepare hook) ---------------- */
 
-struct setup {
-    int integrator;
-    double dt;
-    int no_gravity;
-    int fill_final_box;      /* compression: R so the lattice just fills the half-width box */
-    int coincident;          /* every particle at the box centre */
-    int injection;           /* random positions, fast velocities */
-    double radius_used;      /* out: the particle radius */
-    double box_min, box_max; /* out: the box */
-};
-
 static int set_f(ngrid_sim *sim, int param, double value, const char *name, char *what,
                  size_t cap) {
     int status = ngrid_sim_set_param_f(sim, param, value);
@@ -161,8 +136,8 @@ static void injection_velocities(const float *pos, float *vel, uint32_t n, int d
     }
 }
 
-static int write_special_state(ngrid_sim *sim, struct setup *su, uint32_t n, int dims, char *what,
-                               size_t cap) {
+static int write_special_state(ngrid_sim *sim, struct stress_setup *su, uint32_t n, int dims,
+                               char *what, size_t cap) {
     const size_t values = (size_t)n * dims;
     float *pos = calloc(values, sizeof(float)), *vel = calloc(values, sizeof(float));
     int status = NGRID_OK;
@@ -192,15 +167,9 @@ static int write_special_state(ngrid_sim *sim, struct setup *su, uint32_t n, int
     return status;
 }
 
-struct hook_user {
-    struct setup *su;
-    uint32_t particles;
-    int dims;
-};
-
 static int prepare(ngrid_sim *sim, void *user, char *what, size_t cap) {
-    struct hook_user *hu = user;
-    struct setup *su = hu->su;
+    struct stress_hook *hu = user;
+    struct stress_setup *su = hu->su;
     int status = apply_physics(sim, su->integrator, su->dt, what, cap);
     if (status == NGRID_OK && su->no_gravity) {
         status = set_f(sim, NGRID_PARAM_GRAVITY_X, 0.0, "gravity x", what, cap);
@@ -222,7 +191,7 @@ static int prepare(ngrid_sim *sim, void *user, char *what, size_t cap) {
         status = set_f(sim, NGRID_PARAM_PARTICLE_RADIUS, r, "particle radius", what, cap);
         if (status == NGRID_OK) {
             /* The scene was laid out with the old radius: lay it out again. */
-            status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1);
+            status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, hu->seed);
             if (status != NGRID_OK) snprintf(what, cap, "reloading the scene");
         }
     }
@@ -336,16 +305,6 @@ struct stress;
 static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
                        step_fn per_step, void *user, struct watch *w, char *what, size_t cap);
 
-/* ---- The subcommand's state ------------------------------------------- */
-
-struct stress {
-    bench_session s;
-    const bench_options *opt;
-    int method; /* for the physics scenarios */
-    int rows_failed;
-    double euler_dt[4]; /* the sweep's largest stable dt per dims, euler's; 0 unknown */
-};
-
 static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
                        step_fn per_step, void *user, struct watch *w, char *what, size_t cap) {
     const int every = st->opt->sample_every;
@@ -384,23 +343,7 @@ static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struc
 
 /* ---- Rows ------------------------------------------------------------- */
 
-struct row {
-    const char *scenario;
-    int integrator; /* 0: "-" */
-    int dims;
-    uint32_t particles;
-    int steps;
-    double time_step; /* <= 0: empty */
-    int pass;
-    int has_metrics;
-    double nonfinite, escaped, penetration;
-    int has_drift;
-    double drift;
-    char detail[768];
-    int method, radius, sort, passes; /* method 0: "-" */
-};
-
-static void write_row(struct stress *st, const struct row *r) {
+static void write_row(struct stress *st, const struct stress_row *r) {
     bench_csv *w = &st->s.csv;
     int lattice = r->method && bench_method_has_lattice(r->method);
     bench_csv_token(w, r->scenario);
@@ -442,7 +385,7 @@ static void write_row(struct stress *st, const struct row *r) {
     if (!r->pass) st->rows_failed++;
 }
 
-static void row_init(struct row *r, const char *scenario, int integrator, int dims,
+void stress_row_init(struct stress_row *r, const char *scenario, int integrator, int dims,
                      uint32_t particles, const bench_config *cfg) {
     memset(r, 0, sizeof(*r));
     r->scenario = scenario;
@@ -457,7 +400,7 @@ static void row_init(struct row *r, const char *scenario, int integrator, int di
     }
 }
 
-static void row_from_watch(struct row *r, const struct watch *w) {
+static void row_from_watch(struct stress_row *r, const struct watch *w) {
     r->has_metrics = 1;
     r->nonfinite = w->max_nonfinite;
     r->escaped = w->max_escaped;
@@ -468,7 +411,7 @@ static void row_from_watch(struct row *r, const struct watch *w) {
     r->drift = relative_change(w->first.energy, w->last.energy);
 }
 
-static void row_done(struct stress *st, const struct row *r) {
+void stress_row_done(struct stress *st, const struct stress_row *r) {
     char summary[96];
     write_row(st, r);
     snprintf(summary, sizeof(summary), "%s", r->pass ? "pass" : "FAIL");
@@ -476,8 +419,8 @@ static void row_done(struct stress *st, const struct row *r) {
 }
 
 /* The config of one scenario's run (the physics scenarios' method). */
-static bench_config stress_config(const struct stress *st, int integrator, int dims, int scene,
-                                  uint32_t particles) {
+bench_config stress_config(const struct stress *st, int integrator, int dims, int scene,
+                           uint32_t particles) {
     bench_config cfg = bench_config_from_options(st->opt, st->method, particles);
     cfg.integrator = integrator;
     cfg.dims = dims;
@@ -489,13 +432,14 @@ static bench_config stress_config(const struct stress *st, int integrator, int d
 
 /* Opens the run's sim with the set-up su; on failure reports the row as not
  * produced and returns its status (the sim destroyed). */
-static int open_run(struct stress *st, bench_config *cfg, struct setup *su, struct hook_user *hu,
-                    const char *label, ngrid_sim **sim) {
+int stress_open_run(struct stress *st, bench_config *cfg, struct stress_setup *su,
+                    struct stress_hook *hu, const char *label, ngrid_sim **sim) {
     char what[128];
     int status;
     hu->su = su;
     hu->particles = cfg->particles;
     hu->dims = cfg->dims;
+    hu->seed = cfg->seed;
     cfg->prepare = prepare;
     cfg->hook_user = hu;
     status = bench_sim_open(&st->s, cfg, sim, what, sizeof(what));
@@ -509,15 +453,15 @@ static int open_run(struct stress *st, bench_config *cfg, struct setup *su, stru
 }
 
 /* A run that failed after its sim was opened. */
-static void run_failed(struct stress *st, ngrid_sim *sim, int method, const char *label, int status,
+void stress_run_failed(struct stress *st, ngrid_sim *sim, int method, const char *label, int status,
                        const char *what) {
     bench_run_not_produced(&st->s, method, label, status, what);
     bench_progress_done(&st->s.progress, "not produced", 0);
     ngrid_sim_destroy(sim);
 }
 
-static void label_of(char *buf, size_t cap, int scenario, int integrator, int dims) {
-    snprintf(buf, cap, "%s %s %dD", scenario_names[scenario],
+void stress_label(char *buf, size_t cap, int scenario, int integrator, int dims) {
+    snprintf(buf, cap, "%s %s %dD", stress_scenario_names[scenario],
              integrator ? bench_integrator_name(integrator) : "-", dims);
 }
 
@@ -526,11 +470,11 @@ static void label_of(char *buf, size_t cap, int scenario, int integrator, int di
 static void long_run(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu;
+    struct stress_setup su;
+    struct stress_hook hu;
     struct criteria c = {LONG_MAX_PENETRATION, 1, 0};
     struct watch w;
-    struct row r;
+    struct stress_row r;
     ngrid_sim *sim;
     char label[96], what[128] = "";
     int status;
@@ -538,15 +482,15 @@ static void long_run(struct stress *st, int integrator, int dims) {
     memset(&su, 0, sizeof(su));
     su.integrator = integrator;
     su.dt = 0.5;
-    label_of(label, sizeof(label), SC_LONG_RUN, integrator, dims);
+    stress_label(label, sizeof(label), SC_LONG_RUN, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)st->opt->long_steps * n);
-    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
     status = run_watched(st, sim, st->opt->long_steps, &c, NULL, NULL, &w, what, sizeof(what));
     if (status != NGRID_OK) {
-        run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
     }
-    row_init(&r, scenario_names[SC_LONG_RUN], integrator, dims, n, &cfg);
+    stress_row_init(&r, stress_scenario_names[SC_LONG_RUN], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = su.dt;
     r.pass = !w.failed && w.steps_run == st->opt->long_steps;
@@ -558,7 +502,7 @@ static void long_run(struct stress *st, int integrator, int dims) {
              100.0 * relative_change(w.first.energy, w.max_energy), w.max_energy_step,
              100.0 * LONG_ENERGY_RISE, 100.0 * r.drift, st->opt->sample_every);
     ngrid_sim_destroy(sim);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 /* One dt of the sweep: 0 stable, 1 not, or a negative status (reported). */
@@ -566,8 +510,8 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
                        struct watch *w, bench_config *cfg_out) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu;
+    struct stress_setup su;
+    struct stress_hook hu;
     struct criteria c = {STABLE_MAX_PENETRATION, 0, 1};
     ngrid_sim *sim;
     char what[128] = "";
@@ -578,6 +522,7 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
     hu.su = &su;
     hu.particles = n;
     hu.dims = dims;
+    hu.seed = cfg.seed;
     cfg.prepare = prepare;
     cfg.hook_user = &hu;
     *cfg_out = cfg;
@@ -585,7 +530,7 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
     if (status == NGRID_OK)
         status = run_watched(st, sim, st->opt->sweep_steps, &c, NULL, NULL, w, what, sizeof(what));
     if (status != NGRID_OK) {
-        run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, cfg.method, label, status, what);
         return status;
     }
     ngrid_sim_destroy(sim);
@@ -595,14 +540,14 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
 static void dt_sweep(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     struct watch w, best_w;
-    struct row r;
+    struct stress_row r;
     bench_config cfg;
     char label[96], series[512] = "", first_fail[200] = "";
     double dt, best = 0.0;
     int k, outcome = 0;
     size_t used;
 
-    label_of(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
+    stress_label(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
     bench_progress_row(&st->s.progress, label, 8.0 * st->opt->sweep_steps * n);
     memset(&best_w, 0, sizeof(best_w));
     for (k = 0, dt = DT_FIRST; dt <= DT_LAST * 1.0001; k++, dt = DT_FIRST * pow(DT_RATIO, k)) {
@@ -619,7 +564,7 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
         best = dt;
         best_w = w;
     }
-    row_init(&r, scenario_names[SC_DT_SWEEP], integrator, dims, n, &cfg);
+    stress_row_init(&r, stress_scenario_names[SC_DT_SWEEP], integrator, dims, n, &cfg);
     if (best > 0) row_from_watch(&r, &best_w); /* the metrics of the largest stable dt */
     r.steps = st->opt->sweep_steps;
     r.time_step = best;
@@ -636,19 +581,19 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
                  best / st->euler_dt[dims]);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 static void coincident(struct stress *st, int integrator, int dims) {
     const uint32_t n =
         st->opt->particles < COINCIDENT_PARTICLES ? st->opt->particles : COINCIDENT_PARTICLES;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu;
+    struct stress_setup su;
+    struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
     struct watch w;
     struct sample x;
-    struct row r;
+    struct stress_row r;
     ngrid_sim *sim;
     char label[96], what[128] = "";
     int status, separated_at = -1, done = 0;
@@ -658,9 +603,9 @@ static void coincident(struct stress *st, int integrator, int dims) {
     su.dt = 0.5;
     su.no_gravity = 1;
     su.coincident = 1;
-    label_of(label, sizeof(label), SC_COINCIDENT, integrator, dims);
+    stress_label(label, sizeof(label), SC_COINCIDENT, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)COINCIDENT_STEPS * n);
-    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
     /* Sample by sample, to see when they separate. */
     memset(&w, 0, sizeof(w));
     status = take_sample(sim, &x, what, sizeof(what));
@@ -679,10 +624,10 @@ static void coincident(struct stress *st, int integrator, int dims) {
         bench_progress_tick(&st->s.progress, done, COINCIDENT_STEPS);
     }
     if (status != NGRID_OK) {
-        run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
     }
-    row_init(&r, scenario_names[SC_COINCIDENT], integrator, dims, n, &cfg);
+    stress_row_init(&r, stress_scenario_names[SC_COINCIDENT], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.penetration = w.last.penetration;
     r.time_step = su.dt;
@@ -700,7 +645,7 @@ static void coincident(struct stress *st, int integrator, int dims) {
                  w.failed ? w.reason : "", w.failed ? "; " : "", n, STABLE_MAX_PENETRATION,
                  COINCIDENT_STEPS, w.last.penetration);
     ngrid_sim_destroy(sim);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 struct shrink {
@@ -722,12 +667,12 @@ static int shrink_box(ngrid_sim *sim, int step, int steps, void *user, char *wha
 static void compression(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu;
+    struct stress_setup su;
+    struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
     struct shrink box;
     struct watch w;
-    struct row r;
+    struct stress_row r;
     ngrid_sim *sim;
     char label[96], what[128] = "";
     int status;
@@ -736,17 +681,17 @@ static void compression(struct stress *st, int integrator, int dims) {
     su.integrator = integrator;
     su.dt = 0.5;
     su.fill_final_box = 1;
-    label_of(label, sizeof(label), SC_COMPRESSION, integrator, dims);
+    stress_label(label, sizeof(label), SC_COMPRESSION, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)COMPRESSION_STEPS * n);
-    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
     box.lo0 = su.box_min;
     box.hi0 = su.box_max;
     status = run_watched(st, sim, COMPRESSION_STEPS, &c, shrink_box, &box, &w, what, sizeof(what));
     if (status != NGRID_OK) {
-        run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
     }
-    row_init(&r, scenario_names[SC_COMPRESSION], integrator, dims, n, &cfg);
+    stress_row_init(&r, stress_scenario_names[SC_COMPRESSION], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = su.dt;
     r.pass = !w.failed && w.steps_run == COMPRESSION_STEPS;
@@ -758,17 +703,17 @@ static void compression(struct stress *st, int integrator, int dims) {
              box.lo0 + 0.25 * (box.hi0 - box.lo0), box.hi0 - 0.25 * (box.hi0 - box.lo0),
              w.last.penetration);
     ngrid_sim_destroy(sim);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 static void injection(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_RANDOM, n);
-    struct setup su;
-    struct hook_user hu;
+    struct stress_setup su;
+    struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
     struct watch w;
-    struct row r;
+    struct stress_row r;
     ngrid_sim *sim;
     char label[96], what[128] = "";
     int status;
@@ -777,15 +722,15 @@ static void injection(struct stress *st, int integrator, int dims) {
     su.integrator = integrator;
     su.dt = 0.5;
     su.injection = 1;
-    label_of(label, sizeof(label), SC_INJECTION, integrator, dims);
+    stress_label(label, sizeof(label), SC_INJECTION, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)INJECTION_STEPS * n);
-    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
     status = run_watched(st, sim, INJECTION_STEPS, &c, NULL, NULL, &w, what, sizeof(what));
     if (status != NGRID_OK) {
-        run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
     }
-    row_init(&r, scenario_names[SC_INJECTION], integrator, dims, n, &cfg);
+    stress_row_init(&r, stress_scenario_names[SC_INJECTION], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = su.dt;
     r.pass = !w.failed && w.steps_run == INJECTION_STEPS;
@@ -797,7 +742,7 @@ static void injection(struct stress *st, int integrator, int dims) {
              INJECTION_SPEED * 2.0 * su.radius_used / su.dt, w.max_penetration,
              w.max_penetration_step);
     ngrid_sim_destroy(sim);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 /* The dam on the neighborhood grid with the incremental sort, and beside it
@@ -805,18 +750,18 @@ static void injection(struct stress *st, int integrator, int dims) {
 static void dam(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg[2];
-    struct setup su[2];
-    struct hook_user hu[2];
+    struct stress_setup su[2];
+    struct stress_hook hu[2];
     ngrid_sim *sim[2] = {NULL, NULL};
     struct criteria c = {0.0, 0, 0};
     struct watch w;
     struct sample x;
-    struct row r;
+    struct stress_row r;
     char label[96], what[128] = "";
     double worst = 0.0, worst_inc = 0.0, worst_full = 0.0, rec[2] = {0.0, 0.0};
     int status = NGRID_OK, k, done = 0, worst_step = 0;
 
-    label_of(label, sizeof(label), SC_DAM, integrator, dims);
+    stress_label(label, sizeof(label), SC_DAM, integrator, dims);
     bench_progress_row(&st->s.progress, label, 2.0 * DAM_STEPS * n);
     for (k = 0; k < 2; k++) {
         cfg[k] = stress_config(st, integrator, dims, NGRID_SCENE_DAM, n);
@@ -825,7 +770,7 @@ static void dam(struct stress *st, int integrator, int dims) {
         memset(&su[k], 0, sizeof(su[k]));
         su[k].integrator = integrator;
         su[k].dt = 0.5;
-        if (open_run(st, &cfg[k], &su[k], &hu[k], label, &sim[k]) != NGRID_OK) {
+        if (stress_open_run(st, &cfg[k], &su[k], &hu[k], label, &sim[k]) != NGRID_OK) {
             ngrid_sim_destroy(sim[0]);
             return;
         }
@@ -861,10 +806,10 @@ static void dam(struct stress *st, int integrator, int dims) {
     }
     if (status != NGRID_OK) {
         ngrid_sim_destroy(sim[1]);
-        run_failed(st, sim[0], NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
+        stress_run_failed(st, sim[0], NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
         return;
     }
-    row_init(&r, scenario_names[SC_DAM], integrator, dims, n, &cfg[0]);
+    stress_row_init(&r, stress_scenario_names[SC_DAM], integrator, dims, n, &cfg[0]);
     row_from_watch(&r, &w);
     r.time_step = 0.5;
     r.pass = !w.failed && w.steps_run == DAM_STEPS && worst <= DAM_RECALL_TOLERANCE;
@@ -877,255 +822,7 @@ static void dam(struct stress *st, int integrator, int dims) {
              worst_full, worst_inc - worst_full, worst_step, rec[0], rec[1], w.max_penetration);
     ngrid_sim_destroy(sim[0]);
     ngrid_sim_destroy(sim[1]);
-    row_done(st, &r);
-}
-
-/* ---- Bad input ---------------------------------------------------------- */
-
-static int states_equal(const float *a, const float *b, size_t values) {
-    return memcmp(a, b, values * sizeof(float)) == 0;
-}
-
-static void nan_state(struct stress *st, int dims) {
-    const uint32_t n = st->opt->particles;
-    const size_t values = (size_t)n * dims;
-    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu[2];
-    ngrid_sim *sim[2] = {NULL, NULL};
-    float *pos = malloc(values * sizeof(float)), *vel = malloc(values * sizeof(float));
-    float *bad = malloc(values * sizeof(float)), *pos2 = malloc(values * sizeof(float));
-    float *vel2 = malloc(values * sizeof(float));
-    struct row r;
-    char label[96], what[128] = "", fails[400] = "";
-    const float nan = (float)NAN, inf = (float)INFINITY;
-    /* Which array gets the bad value, where, and what. */
-    struct {
-        int in_vel;
-        size_t at;
-        float value;
-        const char *name;
-    } cases[4];
-    int status = NGRID_OK, k, rejected = 0, unchanged = 0, twin_equal = 0;
-    double nf = 0, esc = 0, pen = 0;
-
-    cases[0].in_vel = 0, cases[0].at = 0, cases[0].value = nan, cases[0].name = "NaN in pos";
-    cases[1].in_vel = 0, cases[1].at = values - 1, cases[1].value = inf,
-    cases[1].name = "+Inf in pos";
-    cases[2].in_vel = 1, cases[2].at = values / 2, cases[2].value = -inf,
-    cases[2].name = "-Inf in vel";
-    cases[3].in_vel = 1, cases[3].at = values - 1, cases[3].value = nan,
-    cases[3].name = "NaN in vel";
-
-    memset(&su, 0, sizeof(su));
-    su.integrator = NGRID_INTEGRATOR_EULER;
-    su.dt = 0.5;
-    label_of(label, sizeof(label), SC_NAN_STATE, 0, dims);
-    bench_progress_row(&st->s.progress, label, 2.0 * NAN_STEPS * n);
-    if (!pos || !vel || !bad || !pos2 || !vel2) {
-        bench_progress_note(&st->s.progress, "%s: out of host memory", label);
-        st->s.runs_failed++;
-        goto done;
-    }
-    /* Two sims, the same scene and steps: the second gets no bad writes. */
-    for (k = 0; k < 2; k++) {
-        bench_config c = cfg;
-        if (open_run(st, &c, &su, &hu[k], label, &sim[k]) != NGRID_OK) goto done;
-        status = ngrid_sim_step(sim[k], NAN_STEPS);
-        if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
-        if (status != NGRID_OK) {
-            snprintf(what, sizeof(what), "ngrid_sim_step");
-            goto failed;
-        }
-    }
-    status = ngrid_sim_read_state(sim[0], pos, vel, n);
-    if (status != NGRID_OK) {
-        snprintf(what, sizeof(what), "reading the state");
-        goto failed;
-    }
-    for (k = 0; k < 4; k++) {
-        const float *src = cases[k].in_vel ? vel : pos;
-        int got;
-        memcpy(bad, src, values * sizeof(float));
-        bad[cases[k].at] = cases[k].value;
-        got = cases[k].in_vel ? ngrid_sim_write_state(sim[0], pos, bad, n)
-                              : ngrid_sim_write_state(sim[0], bad, vel, n);
-        status = ngrid_sim_read_state(sim[0], pos2, vel2, n);
-        if (status != NGRID_OK) {
-            snprintf(what, sizeof(what), "reading the state");
-            goto failed;
-        }
-        if (got == NGRID_ERR_INVALID_ARG) rejected++;
-        if (states_equal(pos, pos2, values) && states_equal(vel, vel2, values)) unchanged++;
-        if (got != NGRID_ERR_INVALID_ARG || !states_equal(pos, pos2, values) ||
-            !states_equal(vel, vel2, values)) {
-            size_t used = strlen(fails);
-            snprintf(fails + used, sizeof(fails) - used, "%s%s: %s%s", used ? "; " : "",
-                     cases[k].name,
-                     got == NGRID_ERR_INVALID_ARG ? "rejected" : ngrid_status_string(got),
-                     states_equal(pos, pos2, values) && states_equal(vel, vel2, values)
-                         ? ""
-                         : ", state changed");
-        }
-    }
-    /* Nothing hidden changed either: both sims step on alike. */
-    for (k = 0; k < 2 && status == NGRID_OK; k++) {
-        status = ngrid_sim_step(sim[k], NAN_STEPS);
-        if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
-    }
-    if (status == NGRID_OK) status = ngrid_sim_read_state(sim[0], pos, vel, n);
-    if (status == NGRID_OK) status = ngrid_sim_read_state(sim[1], pos2, vel2, n);
-    if (status != NGRID_OK) {
-        snprintf(what, sizeof(what), "stepping on after the bad writes");
-        goto failed;
-    }
-    twin_equal = states_equal(pos, pos2, values) && states_equal(vel, vel2, values);
-    status = ngrid_sim_measure(sim[0], NGRID_METRIC_NONFINITE, &nf);
-    if (status == NGRID_OK) status = ngrid_sim_measure(sim[0], NGRID_METRIC_ESCAPED, &esc);
-    if (status == NGRID_OK) status = ngrid_sim_measure(sim[0], NGRID_METRIC_MAX_PENETRATION, &pen);
-    if (status != NGRID_OK) {
-        snprintf(what, sizeof(what), "measuring");
-        goto failed;
-    }
-    row_init(&r, scenario_names[SC_NAN_STATE], 0, dims, n, &cfg);
-    r.steps = 2 * NAN_STEPS;
-    r.time_step = su.dt;
-    r.has_metrics = 1;
-    r.nonfinite = nf;
-    r.escaped = esc;
-    r.penetration = pen;
-    r.pass = rejected == 4 && unchanged == 4 && twin_equal && nf == 0;
-    snprintf(r.detail, sizeof(r.detail),
-             "%d of 4 bad writes (NaN/+Inf in pos, -Inf/NaN in vel) rejected with INVALID_ARG, "
-             "%d of 4 left the state bitwise unchanged; %d steps on, it %s a sim that got none%s%s",
-             rejected, unchanged, NAN_STEPS, twin_equal ? "equals" : "DIFFERS from",
-             fails[0] ? "; " : "", fails);
-    ngrid_sim_destroy(sim[0]);
-    ngrid_sim_destroy(sim[1]);
-    sim[0] = sim[1] = NULL;
-    row_done(st, &r);
-    goto done;
-failed:
-    ngrid_sim_destroy(sim[1]);
-    sim[1] = NULL;
-    run_failed(st, sim[0], cfg.method, label, status, what);
-    sim[0] = NULL;
-done:
-    ngrid_sim_destroy(sim[0]);
-    ngrid_sim_destroy(sim[1]);
-    free(pos);
-    free(vel);
-    free(bad);
-    free(pos2);
-    free(vel2);
-}
-
-/* The value a parameter holds, as a double either kind. */
-static int get_value(ngrid_sim *sim, int param, int is_int, double *out) {
-    int64_t i;
-    int status;
-    if (!is_int) return ngrid_sim_get_param_f(sim, param, out);
-    status = ngrid_sim_get_param_i(sim, param, &i);
-    *out = (double)i;
-    return status;
-}
-
-struct bounds_tally {
-    int tried, rejected, params;
-    char fails[512];
-};
-
-/* One value that must be refused with INVALID_ARG, the parameter unchanged. */
-static void expect_rejected(ngrid_sim *sim, int param, int is_int, int as_int, double value,
-                            struct bounds_tally *t) {
-    double before = 0, after = 0;
-    int got, ok;
-    get_value(sim, param, is_int, &before);
-    got = as_int ? ngrid_sim_set_param_i(sim, param, (int64_t)value)
-                 : ngrid_sim_set_param_f(sim, param, value);
-    get_value(sim, param, is_int, &after);
-    ok = got == NGRID_ERR_INVALID_ARG && memcmp(&before, &after, sizeof(before)) == 0;
-    t->tried++;
-    if (ok) {
-        t->rejected++;
-    } else {
-        size_t used = strlen(t->fails);
-        if (used + 80 < sizeof(t->fails))
-            snprintf(t->fails + used, sizeof(t->fails) - used, "%s%d=%.17g via set_param_%s: %s%s",
-                     used ? "; " : "", param, value, as_int ? "i" : "f", ngrid_status_string(got),
-                     memcmp(&before, &after, sizeof(before)) == 0 ? "" : ", value changed");
-    }
-}
-
-static void param_bounds(struct stress *st, int dims) {
-    const uint32_t n = st->opt->particles;
-    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
-    struct setup su;
-    struct hook_user hu;
-    struct bounds_tally t;
-    struct row r;
-    ngrid_sim *sim;
-    char label[96], what[128] = "";
-    int param, status;
-    double nf = 0, box_max = 0, radius = 0;
-
-    memset(&su, 0, sizeof(su));
-    memset(&t, 0, sizeof(t));
-    su.integrator = NGRID_INTEGRATOR_EULER;
-    su.dt = 0.5;
-    label_of(label, sizeof(label), SC_PARAM_BOUNDS, 0, dims);
-    bench_progress_row(&st->s.progress, label, (double)n);
-    if (open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    /* Every parameter the library knows (integer ones are 1xx, float 2xx). */
-    for (param = 100; param < 300; param++) {
-        double lo, hi;
-        int is_int = param < 200;
-        if (ngrid_param_bounds(param, &lo, &hi) != NGRID_OK) continue;
-        t.params++;
-        if (is_int) {
-            expect_rejected(sim, param, 1, 1, lo - 1, &t);
-            expect_rejected(sim, param, 1, 1, hi + 1, &t);
-            expect_rejected(sim, param, 1, 0, lo, &t); /* the wrong kind */
-        } else {
-            expect_rejected(sim, param, 0, 0, nextafter(lo, -INFINITY), &t);
-            expect_rejected(sim, param, 0, 0, nextafter(hi, INFINITY), &t);
-            expect_rejected(sim, param, 0, 0, NAN, &t);
-            expect_rejected(sim, param, 0, 0, INFINITY, &t);
-            expect_rejected(sim, param, 0, 0, -INFINITY, &t);
-            expect_rejected(sim, param, 0, 1, 0, &t); /* the wrong kind */
-        }
-    }
-    /* Unknown parameters, and a box no wider than a particle (the header:
-     * BOX_MIN must stay below BOX_MAX). */
-    expect_rejected(sim, 99, 1, 1, 0, &t);
-    expect_rejected(sim, 299, 0, 0, 0, &t);
-    status = ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, &box_max);
-    if (status == NGRID_OK)
-        status = ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, &radius);
-    if (status == NGRID_OK) {
-        expect_rejected(sim, NGRID_PARAM_BOX_MIN, 0, 0, box_max, &t);
-        expect_rejected(sim, NGRID_PARAM_BOX_MIN, 0, 0, box_max - radius, &t);
-    }
-    /* And it still runs. */
-    if (status == NGRID_OK) status = ngrid_sim_step(sim, 1);
-    if (status == NGRID_OK) status = ngrid_sim_finish(sim);
-    if (status == NGRID_OK) status = ngrid_sim_measure(sim, NGRID_METRIC_NONFINITE, &nf);
-    if (status != NGRID_OK) {
-        snprintf(what, sizeof(what), "stepping after the rejected values");
-        run_failed(st, sim, cfg.method, label, status, what);
-        return;
-    }
-    row_init(&r, scenario_names[SC_PARAM_BOUNDS], 0, dims, n, &cfg);
-    r.steps = 1;
-    r.has_metrics = 0;
-    r.pass = t.rejected == t.tried && nf == 0;
-    snprintf(r.detail, sizeof(r.detail),
-             "%d of %d values rejected with INVALID_ARG and the parameter unchanged, over %d "
-             "parameters: lo-1 and hi+1 (integer), the next double outside [lo, hi], NaN, "
-             "+-Inf (float), the wrong kind, 2 unknown parameters, a box no wider than 2R%s%s",
-             t.rejected, t.tried, t.params, t.fails[0] ? "; not rejected: " : "", t.fails);
-    ngrid_sim_destroy(sim);
-    row_done(st, &r);
+    stress_row_done(st, &r);
 }
 
 /* ---- Main ------------------------------------------------------------- */
@@ -1139,7 +836,9 @@ static int parse_scenarios(const char *text) {
         const char *comma = strchr(p, ',');
         size_t len = comma ? (size_t)(comma - p) : strlen(p);
         for (k = 0; k < SC_COUNT; k++)
-            if (strlen(scenario_names[k]) == len && strncmp(scenario_names[k], p, len) == 0) break;
+            if (strlen(stress_scenario_names[k]) == len &&
+                strncmp(stress_scenario_names[k], p, len) == 0)
+                break;
         if (k == SC_COUNT) {
             bench_usage_error("unknown scenario '%.*s' in --scenarios: expected long_run, "
                               "dt_sweep, coincident, compression, injection, dam_incremental, "
@@ -1183,11 +882,11 @@ int bench_stress_main(const bench_options *opt) {
         for (d = 0; d < dims_count; d++) {
             const int dims = dims_list[d];
             if (sc == SC_NAN_STATE) {
-                nan_state(&st, dims);
+                stress_nan_state(&st, dims);
                 continue;
             }
             if (sc == SC_PARAM_BOUNDS) {
-                param_bounds(&st, dims);
+                stress_param_bounds(&st, dims);
                 continue;
             }
             for (i = 0; i < 3; i++) {
