@@ -478,6 +478,7 @@ void bench_print_help(void) {
            "  --particles N       particle count (default 65536)\n"
            "  --radius R          neighborhood-grid radius (default 2)\n"
            "  --passes K          the settled pile's incremental passes (default 1)\n"
+           "  --dims N            dims of every case but 2d_vs_3d (always 2D against 3D)\n"
            "  Columns: case,particles,ms_generic,ms_specialized,speedup,identical, then\n"
            "  ms_organize_generic,ms_organize_specialized (device ms of the organize phase),\n"
            "  recall_generic,recall_specialized, compare (the rule identical follows),\n"
