@@ -15,6 +15,11 @@ enum { REDUCE_SUM = 0, REDUCE_MAX = 1 };
 
 static int reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
     if (*buf) return NGRID_OK;
+    /* The checks of the sim's own buffers (sim.c), so a test's memory limit
+     * reaches these lazy allocations too. */
+    NGRIDI_FAIL_IF(ctx, bytes > ctx->max_alloc_bytes || bytes > ctx->global_mem_bytes,
+                   NGRID_ERR_OUT_OF_MEMORY,
+                   "measure: a buffer of %zu bytes exceeds the device's memory", bytes);
     cl_int err;
     *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
     NGRIDI_CL(ctx, err);
