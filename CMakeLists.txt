@@ -20,6 +20,21 @@ if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
   endif()
 endif()
 
+# -DNGRID_SANITIZE=ON: AddressSanitizer + UndefinedBehaviorSanitizer on the
+# library, the tools and the tests (.ci/run builds build-asan this way). UB
+# halts at the first report. Leaks inside the OpenCL runtime are suppressed by
+# tests/lsan.supp, which the test environment names (tests/CMakeLists.txt).
+option(NGRID_SANITIZE "Build everything with ASan + UBSan" OFF)
+if(NGRID_SANITIZE)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "NGRID_SANITIZE needs GCC or Clang")
+  endif()
+  set(NGRID_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                           -fno-omit-frame-pointer -g)
+  add_compile_options(${NGRID_SANITIZE_FLAGS})
+  add_link_options(${NGRID_SANITIZE_FLAGS})
+endif()
+
 find_package(OpenCL REQUIRED)
 find_library(MATH_LIBRARY m)
 

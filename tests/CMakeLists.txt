@@ -122,3 +122,48 @@ if(TARGET ngrid-view)
     endif()
 endif()
 # ---- end ngrid-view ----------------------------------------------------------
+
+# ---- reliability (issue 9) ---------------------------------------------------
+# Sanitizer builds: every test of this directory gets the LSan suppressions
+# (the OpenCL runtime's own leaks, tests/lsan.supp) and halts on UB. Tests
+# whose process is not ours (python3 loading libngrid, the install test's
+# consumers built without sanitizer flags) get the ASan runtime preloaded and
+# no leak check (the interpreter's and the toolchain's leaks are not ours);
+# the viewer skips the leak check because GLFW dlclose()s the X and GL
+# libraries, whose remaining blocks LSan then reports from "<unknown module>".
+# Deferred to the end of this directory so tests added below are covered too.
+function(ngrid_sanitizer_test_env)
+    get_property(tests DIRECTORY PROPERTY TESTS)
+    if(CMAKE_C_COMPILER_ID MATCHES "Clang")
+        set(asan_name libclang_rt.asan-${CMAKE_SYSTEM_PROCESSOR}.so)
+    else()
+        set(asan_name libasan.so)
+    endif()
+    # libstdc++ too: ASan's __cxa_throw interceptor needs it loaded at start-up,
+    # or a C++ extension module that throws (matplotlib's) trips a CHECK.
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=${asan_name}
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_C_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set(lsan "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+    set(ubsan "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+    foreach(t ${tests})
+        get_property(labels TEST ${t} PROPERTY LABELS)
+        set(env ${lsan} ${ubsan})
+        if("ffi" IN_LIST labels OR "install" IN_LIST labels)
+            list(APPEND env "ASAN_OPTIONS=detect_leaks=0" "LD_PRELOAD=${asan_runtime}:${cxx_runtime}")
+        elseif("viewer" IN_LIST labels)
+            list(APPEND env "ASAN_OPTIONS=detect_leaks=0")
+        else()
+            list(APPEND env "ASAN_OPTIONS=detect_leaks=1")
+        endif()
+        set_property(TEST ${t} APPEND PROPERTY ENVIRONMENT ${env})
+    endforeach()
+endfunction()
+if(NGRID_SANITIZE)
+    if(CMAKE_VERSION VERSION_LESS 3.19)
+        message(FATAL_ERROR "NGRID_SANITIZE needs CMake >= 3.19 (cmake_language(DEFER))")
+    endif()
+    cmake_language(DEFER CALL ngrid_sanitizer_test_env)
+endif()
+# ---- end reliability -----------------------------------------------------------
