@@ -124,6 +124,13 @@ endif()
 # ---- end ngrid-view ----------------------------------------------------------
 
 # ---- reliability (issue 9) ---------------------------------------------------
+# test_failure: failure paths through the internal hooks and NGRID_KERNEL_DIR
+# (it copies the kernel sources from cl/). test_determinism: same seed, same
+# state for every method, integrator and dimension.
+ngrid_add_suite(test_failure ngrid_internal failure)
+target_compile_definitions(test_failure PRIVATE NGRID_CL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/cl")
+ngrid_add_suite(test_determinism ngrid determinism)
+
 # Sanitizer builds: every test of this directory gets the LSan suppressions
 # (the OpenCL runtime's own leaks, tests/lsan.supp) and halts on UB. Tests
 # whose process is not ours (python3 loading libngrid, the install test's
