@@ -17,7 +17,8 @@ static void grid_shape(const ngrid_sim *sim, ngridi_grid *g) {
     double lo = sim->fparam[NGRID_PARAM_BOX_MIN - 200], hi = sim->fparam[NGRID_PARAM_BOX_MAX - 200];
     double cell = 2.0 * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200] * (1.0 + 1e-5);
     double extent = hi - lo;
-    double per_axis_cap = sim->dims == 3 ? cbrt((double)MAX_GRID_CELLS) : sqrt((double)MAX_GRID_CELLS);
+    double per_axis_cap =
+        sim->dims == 3 ? cbrt((double)MAX_GRID_CELLS) : sqrt((double)MAX_GRID_CELLS);
     double per_axis = ceil(extent / cell);
     if (per_axis > per_axis_cap) {
         per_axis = floor(per_axis_cap);
@@ -42,22 +43,9 @@ static uint32_t chunk_count(const ngrid_sim *sim) {
     return chunks ? chunks : 1;
 }
 
-static int reserve_buffer(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
-    if (*buf) return NGRID_OK;
-    /* The checks of the sim's own buffers (sim.c), so a test's memory limit
-     * reaches these lazy allocations too. */
-    NGRIDI_FAIL_IF(ctx, bytes > ctx->max_alloc_bytes || bytes > ctx->global_mem_bytes,
-                   NGRID_ERR_OUT_OF_MEMORY,
-                   "uniform grid: a buffer of %zu bytes exceeds the device's memory", bytes);
-    cl_int err;
-    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
-    NGRIDI_CL(ctx, err);
-    return NGRID_OK;
-}
-
 void ngridi_hash_release(ngrid_sim *sim) {
     ngridi_hash_buffers *h = &sim->hash;
-    cl_mem *all[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1],
+    cl_mem *all[] = {&h->keys[0], &h->keys[1],    &h->vals[0],  &h->vals[1],
                      &h->hist,    &h->cell_start, &h->cell_end, &h->overlap};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
@@ -83,14 +71,15 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
     int status = NGRID_OK;
     cl_mem *per_record[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1]};
     for (size_t i = 0; i < 4 && status == NGRID_OK; i++)
-        status = reserve_buffer(ctx, per_record[i], records);
+        status = ngridi_buffer_reserve(ctx, per_record[i], records);
     if (status == NGRID_OK)
-        status = reserve_buffer(ctx, &h->overlap, (size_t)sim->cells * sizeof(cl_float));
+        status = ngridi_buffer_reserve(ctx, &h->overlap, (size_t)sim->cells * sizeof(cl_float));
     if (status == NGRID_OK)
-        status = reserve_buffer(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
+        status =
+            ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
     size_t ranges = (size_t)grid.cell_count * sizeof(cl_uint);
-    if (status == NGRID_OK) status = reserve_buffer(ctx, &h->cell_start, ranges);
-    if (status == NGRID_OK) status = reserve_buffer(ctx, &h->cell_end, ranges);
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_start, ranges);
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_end, ranges);
     if (status == NGRID_OK) h->cell_capacity = grid.cell_count;
     return status;
 }
@@ -147,7 +136,8 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
     status = ngridi_enqueue(sim, k->hash, records, 0, phase);
     /* Keys run 0..cell_count (sentinels): sort only the bits they use. */
     uint32_t bits = 0;
-    while (bits < 32 && (1ull << bits) <= cells) bits++;
+    while (bits < 32 && (1ull << bits) <= cells)
+        bits++;
     int in = 0;
     for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += RADIX_BITS) {
         status = radix_pass(sim, in, shift, phase);

@@ -39,27 +39,27 @@ typedef struct ngridi_physics {
 
 /* The kernels of one program variant; created once with the program. */
 typedef struct ngridi_kernels {
-    cl_kernel place;          /* id-order staging -> lattice records */
-    cl_kernel extract;        /* lattice records -> id-order staging */
-    cl_kernel sort_lines;     /* bitonic sort of whole lattice lines, a work-group each */
+    cl_kernel place;             /* id-order staging -> lattice records */
+    cl_kernel extract;           /* lattice records -> id-order staging */
+    cl_kernel sort_lines;        /* bitonic sort of whole lattice lines, a work-group each */
     cl_kernel sort_lines_serial; /* the same, a work-item each (CPUs) */
-    cl_kernel sort_step;      /* one global bitonic compare-exchange stage */
-    cl_kernel oddeven_lines;  /* incremental sort: odd-even passes per line */
+    cl_kernel sort_step;         /* one global bitonic compare-exchange stage */
+    cl_kernel oddeven_lines;     /* incremental sort: odd-even passes per line */
     cl_kernel sort_flags_begin;
-    cl_kernel gather;         /* extended Moore gather + collide */
-    cl_kernel integrate;      /* external forces, integrator, walls */
-    cl_kernel hash;           /* uniform grid: cell per record */
-    cl_kernel radix_count;    /* digit histogram per chunk */
-    cl_kernel scan;           /* exclusive prefix sum, one work-group */
-    cl_kernel radix_scatter;  /* stable scatter per chunk */
-    cl_kernel reorder;        /* records into cell order */
-    cl_kernel cell_ranges;    /* [start, end) per cell */
-    cl_kernel hash_collide;   /* 27-cell (9 in 2D) collide */
-    cl_kernel brute_collide;  /* all pairs, tiled */
-    cl_kernel metric_values;  /* energies and counts per record */
-    cl_kernel scatter_by_id;  /* impulses into id order */
+    cl_kernel gather;        /* extended Moore gather + collide */
+    cl_kernel integrate;     /* external forces, integrator, walls */
+    cl_kernel hash;          /* uniform grid: cell per record */
+    cl_kernel radix_count;   /* digit histogram per chunk */
+    cl_kernel scan;          /* exclusive prefix sum, one work-group */
+    cl_kernel radix_scatter; /* stable scatter per chunk */
+    cl_kernel reorder;       /* records into cell order */
+    cl_kernel cell_ranges;   /* [start, end) per cell */
+    cl_kernel hash_collide;  /* 27-cell (9 in 2D) collide */
+    cl_kernel brute_collide; /* all pairs, tiled */
+    cl_kernel metric_values; /* energies and counts per record */
+    cl_kernel scatter_by_id; /* impulses into id order */
     cl_kernel force_error_values;
-    cl_kernel reduce;         /* partial sums or maxima per work-group */
+    cl_kernel reduce; /* partial sums or maxima per work-group */
     cl_kernel counts_values;
 } ngridi_kernels;
 
@@ -76,8 +76,8 @@ typedef struct ngridi_hash_buffers {
     cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
     cl_mem hist;             /* RADIX_BINS x chunks */
     cl_mem cell_start, cell_end;
-    cl_mem overlap;          /* deepest overlap per record, for the metrics */
-    uint32_t cell_capacity;  /* cells the range buffers hold */
+    cl_mem overlap;         /* deepest overlap per record, for the metrics */
+    uint32_t cell_capacity; /* cells the range buffers hold */
     uint32_t chunks;
 } ngridi_hash_buffers;
 
@@ -163,16 +163,16 @@ int ngridi_fail_cl(ngrid_context *ctx, cl_int err, const char *call);
 const char *ngridi_cl_error_name(cl_int err);
 
 /* Checks an OpenCL call; returns from the caller with the mapped status. */
-#define NGRIDI_CL(ctx, call)                                                                  \
-    do {                                                                                      \
-        cl_int ngridi_err_ = (call);                                                          \
-        if (ngridi_err_ != CL_SUCCESS) return ngridi_fail_cl((ctx), ngridi_err_, #call);      \
+#define NGRIDI_CL(ctx, call)                                                                       \
+    do {                                                                                           \
+        cl_int ngridi_err_ = (call);                                                               \
+        if (ngridi_err_ != CL_SUCCESS) return ngridi_fail_cl((ctx), ngridi_err_, #call);           \
     } while (0)
 
 /* Returns from the caller with status and a message when cond holds. */
-#define NGRIDI_FAIL_IF(ctx, cond, status, ...)                                                \
-    do {                                                                                      \
-        if (cond) return ngridi_fail((ctx), (status), __VA_ARGS__);                           \
+#define NGRIDI_FAIL_IF(ctx, cond, status, ...)                                                     \
+    do {                                                                                           \
+        if (cond) return ngridi_fail((ctx), (status), __VA_ARGS__);                                \
     } while (0)
 
 /* ---- parameters (params.c) ---- */
@@ -195,6 +195,9 @@ void ngridi_program_cache_release(ngrid_context *ctx);
 /* ---- simulation internals (sim.c) ---- */
 
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out);
+/* Creates *buf (bytes, read-write) unless it exists; OUT_OF_MEMORY past the
+ * device's largest allocation. */
+int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes);
 /* Enqueues a 1D kernel over `items` work-items (rounded up to `local`; 0 lets
  * the runtime choose) and files its event under `phase` (0: none) when the
  * step is being recorded. */

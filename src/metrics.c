@@ -13,19 +13,6 @@
 enum { VALUE_KINETIC = 0, VALUE_TOTAL = 1, VALUE_ESCAPED = 2, VALUE_NONFINITE = 3 };
 enum { REDUCE_SUM = 0, REDUCE_MAX = 1 };
 
-static int reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
-    if (*buf) return NGRID_OK;
-    /* The checks of the sim's own buffers (sim.c), so a test's memory limit
-     * reaches these lazy allocations too. */
-    NGRIDI_FAIL_IF(ctx, bytes > ctx->max_alloc_bytes || bytes > ctx->global_mem_bytes,
-                   NGRID_ERR_OUT_OF_MEMORY,
-                   "measure: a buffer of %zu bytes exceeds the device's memory", bytes);
-    cl_int err;
-    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
-    NGRIDI_CL(ctx, err);
-    return NGRID_OK;
-}
-
 static size_t reduce_groups(size_t count) { return (count + REDUCE_GROUP - 1) / REDUCE_GROUP; }
 
 static int probe_reserve(ngrid_sim *sim) {
@@ -37,23 +24,27 @@ static int probe_reserve(ngrid_sim *sim) {
     int status = NGRID_OK;
     cl_mem *per_record[] = {&b->pos[0], &b->pos[1], &b->vel[0], &b->vel[1], &b->force};
     for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
-        status = reserve(ctx, per_record[i], records);
+        status = ngridi_buffer_reserve(ctx, per_record[i], records);
     if (status == NGRID_OK)
-        status = reserve(ctx, &b->counts, (size_t)sim->particle_count * sizeof(cl_uint));
-    if (status == NGRID_OK) status = reserve(ctx, &b->sort_flags, 3 * sizeof(cl_uint));
-    if (status == NGRID_OK) status = reserve(ctx, &b->by_id[0], by_id);
-    if (status == NGRID_OK) status = reserve(ctx, &b->by_id[1], by_id);
-    if (status == NGRID_OK) status = reserve(ctx, &b->values, values * sizeof(cl_float));
+        status =
+            ngridi_buffer_reserve(ctx, &b->counts, (size_t)sim->particle_count * sizeof(cl_uint));
     if (status == NGRID_OK)
-        status = reserve(ctx, &b->partials, (reduce_groups(values) * 2 + 2) * sizeof(cl_float));
+        status = ngridi_buffer_reserve(ctx, &b->sort_flags, 3 * sizeof(cl_uint));
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &b->by_id[0], by_id);
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &b->by_id[1], by_id);
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &b->values, values * sizeof(cl_float));
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &b->partials,
+                                       (reduce_groups(values) * 2 + 2) * sizeof(cl_float));
     return status;
 }
 
 void ngridi_probe_release(ngrid_sim *sim) {
     ngridi_probe_buffers *b = &sim->probe;
-    cl_mem *all[] = {&b->pos[0],   &b->pos[1],   &b->vel[0],  &b->vel[1],    &b->force,
-                     &b->counts,   &b->by_id[0], &b->by_id[1], &b->values,   &b->partials,
-                     &b->sort_flags};
+    cl_mem *all[] = {&b->pos[0], &b->pos[1],   &b->vel[0],    &b->vel[1],
+                     &b->force,  &b->counts,   &b->by_id[0],  &b->by_id[1],
+                     &b->values, &b->partials, &b->sort_flags};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;

@@ -5,9 +5,9 @@
 
 #include "internal.h"
 
-#define NGRID_SIM_CHECK(sim)                                                                  \
-    do {                                                                                      \
-        if (!(sim)) return NGRID_ERR_INVALID_ARG;                                             \
+#define NGRID_SIM_CHECK(sim)                                                                       \
+    do {                                                                                           \
+        if (!(sim)) return NGRID_ERR_INVALID_ARG;                                                  \
     } while (0)
 
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
@@ -56,8 +56,7 @@ int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local,
     int record = sim->recording && phase > 0;
     cl_event event = NULL;
     NGRIDI_CL(ctx, clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global,
-                                          local ? &local : NULL, 0, NULL,
-                                          record ? &event : NULL));
+                                          local ? &local : NULL, 0, NULL, record ? &event : NULL));
     if (record) {
         if (!sim->first_event[phase]) {
             sim->first_event[phase] = event;
@@ -70,19 +69,24 @@ int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local,
     return NGRID_OK;
 }
 
-static int create_buffer(ngrid_context *ctx, size_t bytes, cl_mem *out) {
+int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
+    if (*buf) return NGRID_OK;
     cl_int err;
-    NGRIDI_FAIL_IF(ctx, bytes > ctx->max_alloc_bytes, NGRID_ERR_OUT_OF_MEMORY,
-                   "a buffer of %zu bytes exceeds the device's largest allocation (%llu bytes)",
-                   bytes, (unsigned long long)ctx->max_alloc_bytes);
-    *out = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
+    /* Checked here too, so a test's memory limit reaches lazy allocations. */
+    NGRIDI_FAIL_IF(
+        ctx, bytes > ctx->max_alloc_bytes || bytes > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
+        "a buffer of %zu bytes exceeds the device's memory (largest allocation %llu "
+        "bytes, global memory %llu bytes)",
+        bytes, (unsigned long long)ctx->max_alloc_bytes, (unsigned long long)ctx->global_mem_bytes);
+    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
+    if (err != CL_SUCCESS) *buf = NULL;
     NGRIDI_CL(ctx, err);
     return NGRID_OK;
 }
 
 static void release_buffers(ngrid_sim *sim) {
-    cl_mem *all[] = {&sim->pos[0], &sim->pos[1],      &sim->vel[0],         &sim->vel[1],
-                     &sim->force,  &sim->counts,      &sim->staging_pos,    &sim->staging_vel,
+    cl_mem *all[] = {&sim->pos[0],       &sim->pos[1],    &sim->vel[0],      &sim->vel[1],
+                     &sim->force,        &sim->counts,    &sim->staging_pos, &sim->staging_vel,
                      &sim->sort_changed, &sim->sort_flags};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
@@ -102,18 +106,21 @@ static int create_buffers(ngrid_sim *sim) {
     cl_mem *record_buffers[] = {&sim->pos[0], &sim->pos[1], &sim->vel[0], &sim->vel[1],
                                 &sim->force};
     for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
-        status = create_buffer(ctx, records, record_buffers[i]);
+        status = ngridi_buffer_reserve(ctx, record_buffers[i], records);
     if (status == NGRID_OK)
-        status = create_buffer(ctx, (size_t)sim->particle_count * sizeof(cl_uint), &sim->counts);
-    if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_pos);
-    if (status == NGRID_OK) status = create_buffer(ctx, staged, &sim->staging_vel);
-    if (status == NGRID_OK) status = create_buffer(ctx, sizeof(cl_uint), &sim->sort_changed);
-    if (status == NGRID_OK) status = create_buffer(ctx, 3 * sizeof(cl_uint), &sim->sort_flags);
+        status =
+            ngridi_buffer_reserve(ctx, &sim->counts, (size_t)sim->particle_count * sizeof(cl_uint));
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &sim->staging_pos, staged);
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &sim->staging_vel, staged);
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &sim->sort_changed, sizeof(cl_uint));
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &sim->sort_flags, 3 * sizeof(cl_uint));
     if (status == NGRID_OK) {
         cl_uint zero = 0;
         NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->counts, &zero, sizeof zero, 0,
-                                           (size_t)sim->particle_count * sizeof(cl_uint), 0,
-                                           NULL, NULL));
+                                           (size_t)sim->particle_count * sizeof(cl_uint), 0, NULL,
+                                           NULL));
     }
     return status;
 }
@@ -271,8 +278,8 @@ static int upload_state(ngrid_sim *sim, const float *pos, const float *vel) {
     NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_pos, CL_TRUE, 0, bytes, pos, 0,
                                         NULL, NULL));
     if (vel)
-        NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel,
-                                            0, NULL, NULL));
+        NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel, 0,
+                                            NULL, NULL));
     return ngridi_sim_place_staged(sim, vel != NULL);
 }
 
@@ -312,8 +319,8 @@ int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
     NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->staging_pos, CL_TRUE, 0, bytes, pos, 0,
                                        NULL, NULL));
     if (vel)
-        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel,
-                                           0, NULL, NULL));
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel, 0,
+                                           NULL, NULL));
     return NGRID_OK;
 }
 
@@ -421,8 +428,7 @@ int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {
     NGRIDI_FAIL_IF(ctx, !ms, NGRID_ERR_INVALID_ARG, "phase_ms: ms is NULL");
     NGRIDI_FAIL_IF(ctx, phase < NGRID_PHASE_ORGANIZE || phase > NGRID_PHASE_TOTAL,
                    NGRID_ERR_INVALID_ARG, "phase_ms: unknown phase %d", phase);
-    NGRIDI_FAIL_IF(ctx, sim->steps_done == 0, NGRID_ERR_STATE,
-                   "phase_ms: no step has run yet");
+    NGRIDI_FAIL_IF(ctx, sim->steps_done == 0, NGRID_ERR_STATE, "phase_ms: no step has run yet");
     NGRIDI_FAIL_IF(ctx, !sim->iparam[NGRID_PARAM_TIMINGS - 100], NGRID_ERR_STATE,
                    "phase_ms: timings are off (NGRID_PARAM_TIMINGS = 0)");
     if (phase != NGRID_PHASE_TOTAL) return phase_span_ms(sim, phase, ms);
@@ -445,11 +451,11 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
     NGRIDI_FAIL_IF(ctx, !pos4 || cells != sim->cells, NGRID_ERR_INVALID_ARG,
                    "read_lattice: need %u cells", sim->cells);
     size_t bytes = cells * 4 * sizeof(float);
-    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0, bytes, pos4,
-                                       0, NULL, NULL));
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0, bytes, pos4, 0,
+                                       NULL, NULL));
     if (vel4)
-        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0, bytes,
-                                           vel4, 0, NULL, NULL));
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0, bytes, vel4,
+                                           0, NULL, NULL));
     return NGRID_OK;
 }
 
