@@ -46,10 +46,13 @@ __kernel void ngrid_radix_count(__global const uint *keys, __global uint *hist, 
     uint chunk = get_global_id(0);
     if (chunk >= chunk_count) return;
     uint counts[RADIX_BINS];
-    for (uint b = 0; b < RADIX_BINS; b++) counts[b] = 0;
+    for (uint b = 0; b < RADIX_BINS; b++)
+        counts[b] = 0;
     uint end = min(records, (chunk + 1) * chunk_len);
-    for (uint i = chunk * chunk_len; i < end; i++) counts[(keys[i] >> shift) & (RADIX_BINS - 1)]++;
-    for (uint b = 0; b < RADIX_BINS; b++) hist[b * chunk_count + chunk] = counts[b];
+    for (uint i = chunk * chunk_len; i < end; i++)
+        counts[(keys[i] >> shift) & (RADIX_BINS - 1)]++;
+    for (uint b = 0; b < RADIX_BINS; b++)
+        hist[b * chunk_count + chunk] = counts[b];
 }
 
 /* Exclusive prefix sum of count values in one work-group: each work-item
@@ -77,7 +80,8 @@ __kernel void ngrid_scan(__global uint *values, uint count, __local uint *totals
     }
     barrier(CLK_LOCAL_MEM_FENCE);
     uint offset = totals[lid];
-    for (uint i = begin; i < end; i++) values[i] += offset;
+    for (uint i = begin; i < end; i++)
+        values[i] += offset;
 }
 
 /* Radix pass, step 2: each chunk scatters its records in order (stable). */
@@ -88,7 +92,8 @@ __kernel void ngrid_radix_scatter(__global const uint *keys_in, __global const u
     uint chunk = get_global_id(0);
     if (chunk >= chunk_count) return;
     uint next[RADIX_BINS];
-    for (uint b = 0; b < RADIX_BINS; b++) next[b] = hist[b * chunk_count + chunk];
+    for (uint b = 0; b < RADIX_BINS; b++)
+        next[b] = hist[b * chunk_count + chunk];
     uint end = min(records, (chunk + 1) * chunk_len);
     for (uint i = chunk * chunk_len; i < end; i++) {
         uint key = keys_in[i];

@@ -20,8 +20,7 @@ __kernel void ngrid_metric_values(__global const float4 *pos, __global const flo
         float kinetic = 0.5f * dot_dims(v, v);
         int finite = isfinite(q.x) && isfinite(q.y) && isfinite(q.z) && isfinite(v.x) &&
                      isfinite(v.y) && isfinite(v.z);
-        int inside = q.x >= P.box_min && q.x <= P.box_max && q.y >= P.box_min &&
-                     q.y <= P.box_max;
+        int inside = q.x >= P.box_min && q.x <= P.box_max && q.y >= P.box_min && q.y <= P.box_max;
 #if NG_DIMS == 3
         inside = inside && q.z >= P.box_min && q.z <= P.box_max;
 #endif

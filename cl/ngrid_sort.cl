@@ -26,11 +26,10 @@ inline ulong sort_key(float4 p, uint axis) {
 
 /* A work-group per line, a work-item per compare-exchange (longer lines
  * loop). Suits GPUs. */
-__kernel void ngrid_sort_lines(__global float4 *pos, __global float4 *vel, uint axis,
-                               uint line_len, uint stride, __global uint *changed,
-                               __local ulong *keys, __local uint *slots,
-                               __local float4 *stage_pos, __local float4 *stage_vel,
-                               __local uint *unsorted) {
+__kernel void ngrid_sort_lines(__global float4 *pos, __global float4 *vel, uint axis, uint line_len,
+                               uint stride, __global uint *changed, __local ulong *keys,
+                               __local uint *slots, __local float4 *stage_pos,
+                               __local float4 *stage_vel, __local uint *unsorted) {
     uint base = line_base(get_group_id(0), line_len, stride);
     uint lid = get_local_id(0), lsz = get_local_size(0);
     if (lid == 0) *unsorted = 0u;
@@ -122,8 +121,8 @@ __kernel void ngrid_sort_lines_serial(__global float4 *pos, __global float4 *vel
 
 /* One compare-exchange stage (k, j) of bitonic sort over every line at once,
  * in place: the fallback for lines longer than local memory holds. */
-__kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint axis,
-                              uint line_len, uint stride, uint k, uint j, uint pair_count,
+__kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint axis, uint line_len,
+                              uint stride, uint k, uint j, uint pair_count,
                               __global uint *changed) {
     uint t = get_global_id(0);
     if (t >= pair_count) return;

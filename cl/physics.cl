@@ -30,7 +30,7 @@ typedef struct ngrid_physics {
     float box_min;
     float box_max;
     float max_speed;
-    float kick;        /* velocity update scale: 0.5 on VERLET's first step, else 1 */
+    float kick; /* velocity update scale: 0.5 on VERLET's first step, else 1 */
     uint particle_count;
     uint walls;        /* 0: open box */
     uint integrator;   /* NGRID_INTEGRATOR_* */
@@ -51,7 +51,7 @@ typedef struct ngrid_physics {
 #define SHAPE(P) ((P).shape)
 #endif
 
-#define HAS_GRAVITY(P) \
+#define HAS_GRAVITY(P)                                                                             \
     FEATURE(GRAVITY, (P).gravity[0] != 0.0f || (P).gravity[1] != 0.0f || (P).gravity[2] != 0.0f)
 #define HAS_WALLS(P) FEATURE(WALLS, (P).walls != 0u)
 #define HAS_COLLIDER(P) FEATURE(COLLIDER, (P).collider[3] > 0.0f)
@@ -117,8 +117,10 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
 #endif
         float along = axis == 0 ? rel_pos.x : (axis == 1 ? rel_pos.y : rel_pos.z);
         float4 coincident = coincident_direction(id_a, id_b);
-        float sign = along > 0.0f ? 1.0f : (along < 0.0f ? -1.0f : (coincident.x >= 0.0f ? 1.0f : -1.0f));
-        *n = (float4)(axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f, 0.0f);
+        float sign =
+            along > 0.0f ? 1.0f : (along < 0.0f ? -1.0f : (coincident.x >= 0.0f ? 1.0f : -1.0f));
+        *n = (float4)(axis == 0 ? sign : 0.0f, axis == 1 ? sign : 0.0f, axis == 2 ? sign : 0.0f,
+                      0.0f);
         *dist = fabs(along);
         return 1;
     }
@@ -137,8 +139,8 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
  * damping, shear, attraction (rel_vel = vB - vA). EULER adds the result to
  * the velocity as is (an impulse); the physical integrators treat it as an
  * acceleration and scale it by the time step. */
-inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel,
-                        float collide_dist, ngrid_physics P) {
+inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, float collide_dist,
+                        ngrid_physics P) {
     float4 f = -P.spring * (collide_dist - dist) * n;
     if (HAS_DAMPING(P)) f += P.damping * rel_vel;
     if (HAS_SHEAR(P)) f += P.shear * (rel_vel - dot_dims(rel_vel, n) * n);
@@ -150,8 +152,8 @@ inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel,
  * the integrator, the speed clamp and the walls. `push` is the sum of its
  * contact terms, vel_before its velocity when they were computed. Sets
  * *moved when the particle changed position and motion is tracked. */
-inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 push,
-                               uint id, ngrid_physics P, __global uint *moved) {
+inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 push, uint id,
+                               ngrid_physics P, __global uint *moved) {
     float4 p = *pos, v = dims_mask(vel_before);
     if (HAS_COLLIDER(P)) {
         float4 centre = (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f);
@@ -177,13 +179,31 @@ inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, floa
     if (HAS_WALLS(P)) {
         float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
         /* fmin/fmax also pull a non-finite coordinate back onto a wall. */
-        if (!(p.x <= hi)) { p.x = hi; v.x *= P.boundary_damping; }
-        if (!(p.x >= lo)) { p.x = lo; v.x *= P.boundary_damping; }
-        if (!(p.y <= hi)) { p.y = hi; v.y *= P.boundary_damping; }
-        if (!(p.y >= lo)) { p.y = lo; v.y *= P.boundary_damping; }
+        if (!(p.x <= hi)) {
+            p.x = hi;
+            v.x *= P.boundary_damping;
+        }
+        if (!(p.x >= lo)) {
+            p.x = lo;
+            v.x *= P.boundary_damping;
+        }
+        if (!(p.y <= hi)) {
+            p.y = hi;
+            v.y *= P.boundary_damping;
+        }
+        if (!(p.y >= lo)) {
+            p.y = lo;
+            v.y *= P.boundary_damping;
+        }
 #if NG_DIMS == 3
-        if (!(p.z <= hi)) { p.z = hi; v.z *= P.boundary_damping; }
-        if (!(p.z >= lo)) { p.z = lo; v.z *= P.boundary_damping; }
+        if (!(p.z <= hi)) {
+            p.z = hi;
+            v.z *= P.boundary_damping;
+        }
+        if (!(p.z >= lo)) {
+            p.z = lo;
+            v.z *= P.boundary_damping;
+        }
 #endif
     }
     if (TRACKS_MOTION(P)) {
@@ -250,8 +270,8 @@ __kernel void ngrid_extract(__global const float4 *pos, __global const float4 *v
 
 /* Integration over the records: pushes from the gather, velocity from before it. */
 __kernel void ngrid_integrate(__global float4 *pos, __global float4 *vel,
-                              __global const float4 *push, __global uint *sort_flags,
-                              uint cells, ngrid_physics P) {
+                              __global const float4 *push, __global uint *sort_flags, uint cells,
+                              ngrid_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 p = pos[c];

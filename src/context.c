@@ -40,7 +40,7 @@ int ngridi_fail(ngrid_context *ctx, int status, const char *fmt, ...) {
 
 const char *ngridi_cl_error_name(cl_int err) {
     switch (err) {
-#define NAME(code) \
+#define NAME(code)                                                                                 \
     case code: return #code
         NAME(CL_DEVICE_NOT_FOUND);
         NAME(CL_DEVICE_NOT_AVAILABLE);
@@ -209,8 +209,8 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
                                    sizeof ctx->max_work_group, &ctx->max_work_group, NULL));
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_LOCAL_MEM_SIZE, sizeof ctx->local_mem_bytes,
                                    &ctx->local_mem_bytes, NULL));
-    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_GLOBAL_MEM_SIZE,
-                                   sizeof ctx->global_mem_bytes, &ctx->global_mem_bytes, NULL));
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof ctx->global_mem_bytes,
+                                   &ctx->global_mem_bytes, NULL));
     ctx->device_global_mem_bytes = ctx->global_mem_bytes;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_MEM_ALLOC_SIZE,
                                    sizeof ctx->max_alloc_bytes, &ctx->max_alloc_bytes, NULL));
@@ -240,8 +240,9 @@ int ngrid_context_create(const char *device_spec, ngrid_context **out) {
     if (index < 0) {
         char names[2048];
         list_names(list, names, sizeof names);
-        status = ngridi_fail(ctx, NGRID_ERR_NO_DEVICE, "no OpenCL device matches \"%s\"; devices: %s",
-                             spec ? spec : "", names);
+        status =
+            ngridi_fail(ctx, NGRID_ERR_NO_DEVICE, "no OpenCL device matches \"%s\"; devices: %s",
+                        spec ? spec : "", names);
     } else {
         status = open_device(ctx, list->platform[index], list->device[index]);
     }

@@ -1,13 +1,14 @@
 /* The neighborhood grid: lattice shape, the full per-axis sort, the gather. */
 #include <stdio.h>
-#include <string.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "internal.h"
 
 void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]) {
     uint32_t e = 0;
-    while ((1u << e) < n) e++;
+    while ((1u << e) < n)
+        e++;
     if (dims == 2) {
         shape[0] = 1u << ((e + 1) / 2);
         shape[1] = 1u << (e / 2);
@@ -54,7 +55,8 @@ void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *
 static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
     size_t limit = 0;
     if (clGetKernelWorkGroupInfo(kernel, ctx->device, CL_KERNEL_WORK_GROUP_SIZE, sizeof limit,
-                                 &limit, NULL) != CL_SUCCESS || limit == 0)
+                                 &limit, NULL) != CL_SUCCESS ||
+        limit == 0)
         limit = 1;
     return limit;
 }
@@ -64,8 +66,8 @@ static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
 /* Lines per work-group of the serial kernel (its lanes). */
 #define SERIAL_LANES 16
 
-static void set_line_args(ngrid_sim *sim, cl_kernel k, uint32_t axis, uint32_t len,
-                          uint32_t stride, size_t lanes, cl_int *err) {
+static void set_line_args(ngrid_sim *sim, cl_kernel k, uint32_t axis, uint32_t len, uint32_t stride,
+                          size_t lanes, cl_int *err) {
     cl_uint a = axis, l = len, s = stride;
     *err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
     *err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
@@ -85,7 +87,8 @@ static int sort_axis_group(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->sort_lines;
     size_t local = len / 2, limit = kernel_work_group_limit(ctx, k);
-    while (local > limit) local >>= 1;
+    while (local > limit)
+        local >>= 1;
     cl_int err = CL_SUCCESS;
     set_line_args(sim, k, axis, len, stride, 1, &err);
     err |= clSetKernelArg(k, 10, sizeof(cl_uint), NULL);
@@ -199,8 +202,7 @@ int ngridi_ng_organize(ngrid_sim *sim) {
         int status = ngridi_ng_sort_until_sorted(sim);
         if (status != NGRID_OK) return status;
     }
-    if (sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL)
-        return incremental_sort(sim);
+    if (sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL) return incremental_sort(sim);
     return ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
 }
 

@@ -18,8 +18,7 @@ static const param_info PARAMS[] = {
     {NGRID_PARAM_NG_RADIUS, "NG_RADIUS", 1, 1, 8, 2, 2},
     {NGRID_PARAM_SORT, "SORT", 1, 1, 2, NGRID_SORT_FULL, NGRID_SORT_FULL},
     {NGRID_PARAM_SORT_PASSES, "SORT_PASSES", 1, 1, 64, 1, 1},
-    {NGRID_PARAM_INTEGRATOR, "INTEGRATOR", 1, 1, 3, NGRID_INTEGRATOR_EULER,
-     NGRID_INTEGRATOR_EULER},
+    {NGRID_PARAM_INTEGRATOR, "INTEGRATOR", 1, 1, 3, NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_EULER},
     {NGRID_PARAM_SHAPE, "SHAPE", 1, 1, 2, NGRID_SHAPE_SPHERE, NGRID_SHAPE_SPHERE},
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 0, 1, 1, 1},
     {NGRID_PARAM_WALLS, "WALLS", 1, 0, 1, 1, 1},
@@ -85,8 +84,7 @@ int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) 
     NGRIDI_FAIL_IF(ctx, info->is_int != is_int, NGRID_ERR_INVALID_ARG,
                    "parameter %s is %s: use ngrid_sim_%s_param_%s", info->name,
                    info->is_int ? "an integer" : "a float", "set/get", info->is_int ? "i" : "f");
-    NGRIDI_FAIL_IF(ctx, isnan(value) || value < info->lo || value > info->hi,
-                   NGRID_ERR_INVALID_ARG, "parameter %s = %g is outside [%g, %g]", info->name,
-                   value, info->lo, info->hi);
+    NGRIDI_FAIL_IF(ctx, isnan(value) || value < info->lo || value > info->hi, NGRID_ERR_INVALID_ARG,
+                   "parameter %s = %g is outside [%g, %g]", info->name, value, info->lo, info->hi);
     return NGRID_OK;
 }

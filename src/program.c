@@ -59,7 +59,8 @@ static int load_sources(ngrid_context *ctx, char **out) {
         total += lengths[i] + 1;
     }
     char *all = status == NGRID_OK ? malloc(total + 1) : NULL;
-    if (status == NGRID_OK && !all) status = ngridi_fail(ctx, NGRID_ERR_OUT_OF_MEMORY, "out of host memory");
+    if (status == NGRID_OK && !all)
+        status = ngridi_fail(ctx, NGRID_ERR_OUT_OF_MEMORY, "out of host memory");
     if (all) {
         size_t used = 0;
         for (size_t i = 0; i < count; i++) {
@@ -69,7 +70,8 @@ static int load_sources(ngrid_context *ctx, char **out) {
         }
         all[used] = '\0';
     }
-    for (size_t i = 0; i < count; i++) free(texts[i]);
+    for (size_t i = 0; i < count; i++)
+        free(texts[i]);
     *out = all;
     return status;
 }
@@ -96,8 +98,10 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
     struct {
         const char *name;
         cl_kernel *slot;
-    } table[] = {{"ngrid_place", &k->place},           {"ngrid_extract", &k->extract},
-                 {"ngrid_sort_lines", &k->sort_lines}, {"ngrid_sort_step", &k->sort_step},
+    } table[] = {{"ngrid_place", &k->place},
+                 {"ngrid_extract", &k->extract},
+                 {"ngrid_sort_lines", &k->sort_lines},
+                 {"ngrid_sort_step", &k->sort_step},
                  {"ngrid_sort_lines_serial", &k->sort_lines_serial},
                  {"ngrid_oddeven_lines", &k->oddeven_lines},
                  {"ngrid_sort_flags_begin", &k->sort_flags_begin},
@@ -114,7 +118,8 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_force_error_values", &k->force_error_values},
                  {"ngrid_reduce", &k->reduce},
                  {"ngrid_counts_values", &k->counts_values},
-                 {"ngrid_gather", &k->gather},         {"ngrid_integrate", &k->integrate}};
+                 {"ngrid_gather", &k->gather},
+                 {"ngrid_integrate", &k->integrate}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
         int status = create_kernel(ctx, program, table[i].name, table[i].slot);
         if (status != NGRID_OK) return status;

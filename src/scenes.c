@@ -20,7 +20,8 @@ double ngridi_random_unit(uint64_t *state) {
 static void scene_paper(uint64_t *rng, uint32_t n, uint32_t dims, const ngridi_physics *phys,
                         float *pos) {
     uint32_t side = 1;
-    while ((dims == 3 ? (uint64_t)side * side * side : (uint64_t)side * side) < n) side++;
+    while ((dims == 3 ? (uint64_t)side * side * side : (uint64_t)side * side) < n)
+        side++;
     double r = phys->radius, spacing = 2.0 * r, jitter = 0.01 * r;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t cell[3] = {i % side, (i / side) % side, i / (side * side)};
@@ -49,7 +50,8 @@ static void random_in_ball(uint64_t *rng, uint32_t dims, double radius, double *
             len2 += out[a] * out[a];
         }
     } while (len2 > 1.0);
-    for (uint32_t a = 0; a < dims; a++) out[a] *= radius;
+    for (uint32_t a = 0; a < dims; a++)
+        out[a] *= radius;
 }
 
 static double clamp_to_box(double x, const ngridi_physics *phys) {
@@ -74,13 +76,15 @@ static void scene_clustered(uint64_t *rng, uint32_t n, uint32_t dims, const ngri
     double centres[CLUSTERS][3];
     for (int c = 0; c < CLUSTERS; c++)
         for (uint32_t a = 0; a < dims; a++)
-            centres[c][a] = phys->box_min + blob + r + (extent - 2 * (blob + r)) * ngridi_random_unit(rng);
+            centres[c][a] =
+                phys->box_min + blob + r + (extent - 2 * (blob + r)) * ngridi_random_unit(rng);
     scene_random(rng, n, dims, phys, pos);
     for (uint32_t i = 0; i < clustered; i++) {
         double offset[3];
         random_in_ball(rng, dims, blob, offset);
         for (uint32_t a = 0; a < dims; a++)
-            pos[(size_t)i * dims + a] = (float)clamp_to_box(centres[i % CLUSTERS][a] + offset[a], phys);
+            pos[(size_t)i * dims + a] =
+                (float)clamp_to_box(centres[i % CLUSTERS][a] + offset[a], phys);
     }
 }
 
@@ -95,8 +99,10 @@ static void scene_dam(uint64_t *rng, uint32_t n, uint32_t dims, const ngridi_phy
     if (fit < 1) fit = 1;
     /* Footprint side k: k^(dims-1) * 3k >= n, yet no taller than the box. */
     uint32_t k = 1;
-    while ((dims == 3 ? 3.0 * k * k * k : 3.0 * k * k) < n) k++;
-    while (k < fit && (dims == 3 ? (double)k * k * fit : (double)k * fit) < n) k++;
+    while ((dims == 3 ? 3.0 * k * k * k : 3.0 * k * k) < n)
+        k++;
+    while (k < fit && (dims == 3 ? (double)k * k * fit : (double)k * fit) < n)
+        k++;
     for (uint32_t i = 0; i < n; i++) {
         uint32_t layer_size = dims == 3 ? k * k : k;
         uint32_t layer = i / layer_size, in_layer = i % layer_size;

@@ -40,7 +40,7 @@ extern "C" {
 #define NGRID_VERSION_MAJOR 0
 #define NGRID_VERSION_MINOR 1
 #define NGRID_VERSION_PATCH 0
-#define NGRID_VERSION_NUMBER \
+#define NGRID_VERSION_NUMBER                                                                       \
     (NGRID_VERSION_MAJOR * 10000 + NGRID_VERSION_MINOR * 100 + NGRID_VERSION_PATCH)
 #define NGRID_VERSION_STRING "0.1.0"
 
@@ -130,8 +130,9 @@ typedef struct ngrid_sim ngrid_sim;
 
 /* Particle shapes (NGRID_PARAM_SHAPE). */
 #define NGRID_SHAPE_SPHERE 1 /* circle in 2D */
-#define NGRID_SHAPE_BOX 2    /* axis-aligned, half-size R: normal along the axis of least
-                                overlap, overlap = 2R - |relPos| on that axis */
+#define NGRID_SHAPE_BOX                                                                            \
+    2 /* axis-aligned, half-size R: normal along the axis of least                                 \
+         overlap, overlap = 2R - |relPos| on that axis */
 
 /* Parameters. Integer ones (set/get_param_i) are 1xx, float ones 2xx. */
 #define NGRID_PARAM_METHOD 100
@@ -142,8 +143,9 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_SHAPE 105
 #define NGRID_PARAM_SPECIALIZE 106
 #define NGRID_PARAM_WALLS 107 /* 1: the box's walls collide; 0: an open box */
-#define NGRID_PARAM_TIMINGS 108 /* 1: keep the last step's profiling events for
-                                   ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
+#define NGRID_PARAM_TIMINGS                                                                        \
+    108 /* 1: keep the last step's profiling events for                                            \
+           ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
 #define NGRID_PARAM_TIME_STEP 200
 #define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
 #define NGRID_PARAM_SPRING 202
