@@ -1,6 +1,7 @@
 # ngrid-bench: the command line benchmarker (see ../../shared/BENCH.md).
 # It uses only the public header and links the public `ngrid` target; the
-# device listing also reads a few OpenCL device properties directly.
+# device listing also reads a few OpenCL device properties directly, and
+# roofline runs its own two kernels on the library's device.
 if(NOT TARGET OpenCL::OpenCL)
   find_package(OpenCL REQUIRED)
 endif()
@@ -18,6 +19,7 @@ add_executable(ngrid-bench
   bench/bench_stress.c
   bench/bench_stress_input.c
   bench/bench_devices.c
+  bench/bench_roofline.c
 )
 set_target_properties(ngrid-bench PROPERTIES
   C_STANDARD 99

@@ -19,6 +19,7 @@ int bench_sweep_main(const bench_options *opt);
 int bench_pareto_main(const bench_options *opt);
 int bench_skip_main(const bench_options *opt);
 int bench_stress_main(const bench_options *opt);
+int bench_roofline_main(const bench_options *opt);
 
 /* sweep's columns (BENCH.md), and one row's fields in that order; the caller
  * appends any further fields and ends the row. */

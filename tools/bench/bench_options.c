@@ -16,6 +16,9 @@
 #define DEFAULT_LONG_STEPS 20000
 #define DEFAULT_SWEEP_STEPS 2000
 #define DEFAULT_SAMPLE_EVERY 50
+#define DEFAULT_ROOFLINE_STEPS 10
+#define DEFAULT_ROOFLINE_WARMUP 2
+#define DEFAULT_ROOFLINE_MIB 64
 #define SWEEP_MIN_LOG2 10 /* 1,024 */
 #define SWEEP_MAX_LOG2 18 /* 262,144 */
 
@@ -24,11 +27,10 @@ struct name_value {
     int value;
 };
 
-static const struct name_value command_names[] = {{"devices", BENCH_CMD_DEVICES},
-                                                  {"sweep", BENCH_CMD_SWEEP},
-                                                  {"pareto", BENCH_CMD_PARETO},
-                                                  {"skip", BENCH_CMD_SKIP},
-                                                  {"stress", BENCH_CMD_STRESS}};
+static const struct name_value command_names[] = {
+    {"devices", BENCH_CMD_DEVICES}, {"sweep", BENCH_CMD_SWEEP},   {"pareto", BENCH_CMD_PARETO},
+    {"skip", BENCH_CMD_SKIP},       {"stress", BENCH_CMD_STRESS}, {"roofline", BENCH_CMD_ROOFLINE},
+};
 static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
                                                  {"ug", NGRID_METHOD_UNIFORM_GRID},
                                                  {"brute", NGRID_METHOD_BRUTE_FORCE}};
@@ -115,6 +117,7 @@ enum opt_id {
     OPT_SWEEP_STEPS,
     OPT_SAMPLE_EVERY,
     OPT_SCENARIOS,
+    OPT_MIB,
     OPT_HELP,
     OPT_VERSION
 };
@@ -124,9 +127,10 @@ enum opt_id {
 #define FOR_PARETO (1u << BENCH_CMD_PARETO)
 #define FOR_SKIP (1u << BENCH_CMD_SKIP)
 #define FOR_STRESS (1u << BENCH_CMD_STRESS)
+#define FOR_ROOFLINE (1u << BENCH_CMD_ROOFLINE)
 #define FOR_TIMED (FOR_SWEEP | FOR_PARETO | FOR_SKIP)
 #define FOR_RUNS (FOR_TIMED | FOR_STRESS)
-#define FOR_ALL (FOR_DEVICES | FOR_RUNS)
+#define FOR_ALL (FOR_DEVICES | FOR_RUNS | FOR_ROOFLINE)
 
 struct opt_spec {
     const char *name;
@@ -140,11 +144,11 @@ struct opt_spec {
  * Likewise skip (its cases set scene, method and sort) and stress (its
  * scenarios set scene and step counts). */
 static const struct opt_spec opt_specs[] = {
-    {"--device", OPT_DEVICE, 1, FOR_RUNS},
+    {"--device", OPT_DEVICE, 1, FOR_RUNS | FOR_ROOFLINE},
     {"--dims", OPT_DIMS, 1, FOR_RUNS},
     {"--scene", OPT_SCENE, 1, FOR_SWEEP | FOR_PARETO},
-    {"--steps", OPT_STEPS, 1, FOR_TIMED},
-    {"--warmup", OPT_WARMUP, 1, FOR_TIMED},
+    {"--steps", OPT_STEPS, 1, FOR_TIMED | FOR_ROOFLINE},
+    {"--warmup", OPT_WARMUP, 1, FOR_TIMED | FOR_ROOFLINE},
     {"--seed", OPT_SEED, 1, FOR_RUNS},
     {"--csv", OPT_CSV, 1, FOR_ALL},
     {"--method", OPT_METHOD, 1, FOR_SWEEP | FOR_STRESS},
@@ -161,6 +165,7 @@ static const struct opt_spec opt_specs[] = {
     {"--sweep-steps", OPT_SWEEP_STEPS, 1, FOR_STRESS},
     {"--sample-every", OPT_SAMPLE_EVERY, 1, FOR_STRESS},
     {"--scenarios", OPT_SCENARIOS, 1, FOR_STRESS},
+    {"--mib", OPT_MIB, 1, FOR_ROOFLINE},
     {"-h", OPT_HELP, 0, FOR_ALL},
     {"--help", OPT_HELP, 0, FOR_ALL},
     {"--version", OPT_VERSION, 0, FOR_ALL},
@@ -315,6 +320,7 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
         if (value[0] == '\0') return bench_usage_error("--scenarios needs scenario names");
         opt->scenarios = value;
         return 0;
+    case OPT_MIB: return parse_int_option(spec->name, value, 1, 65536, &opt->mib);
     case OPT_HELP:
     case OPT_VERSION: return 0;
     }
@@ -346,6 +352,11 @@ static void set_defaults(int command, bench_options *opt) {
     opt->sweep_steps = DEFAULT_SWEEP_STEPS;
     opt->sample_every = DEFAULT_SAMPLE_EVERY;
     opt->scenarios = NULL;
+    opt->mib = DEFAULT_ROOFLINE_MIB;
+    if (command == BENCH_CMD_ROOFLINE) {
+        opt->steps = DEFAULT_ROOFLINE_STEPS;
+        opt->warmup = DEFAULT_ROOFLINE_WARMUP;
+    }
 }
 
 static const struct opt_spec *find_spec(const char *name, size_t name_len) {
@@ -439,6 +450,8 @@ void bench_print_help(void) {
            "            skipping path, from the same state, and whether both end alike\n"
            "  stress    numerical stability and bad input: one pass/fail row per scenario,\n"
            "            integrator and dimension\n"
+           "  roofline  this device's ceilings: a streaming kernel's GB/s and an arithmetic\n"
+           "            kernel's GFLOP/s\n"
            "\n"
            "Common options (sweep, pareto, skip, stress unless said):\n"
            "  --device SPEC       device index, or a case-insensitive part of its platform or\n"
@@ -558,6 +571,17 @@ void bench_print_help(void) {
           "                    the value unchanged\n"
           "\n",
           stdout);
+    printf("roofline options (also --device, --csv, -q):\n"
+           "  --mib N             MiB per triad buffer (default %d; three buffers)\n"
+           "  --steps N, --warmup N   timed and untimed launches per kernel (default %d, %d)\n"
+           "  Columns: device,kernel,work,ms_median,gb_per_s,gflop_per_s. stream_triad_float4:\n"
+           "  a[i] = b[i] + s * c[i] over float4 buffers, work = bytes moved (3 x the buffer,\n"
+           "  write-allocate traffic not counted). fma_float8: 8 independent float8 a*b+c\n"
+           "  chains (FP contraction on) per work-item, compute units x 1024 work-items,\n"
+           "  work = flops (2 per multiply-add). ms_median: median event time of one launch;\n"
+           "  GB/s and GFLOP/s are 1e9 per second.\n"
+           "\n",
+           DEFAULT_ROOFLINE_MIB, DEFAULT_ROOFLINE_STEPS, DEFAULT_ROOFLINE_WARMUP);
     printf("Times are wall ms per step with the queue drained (median and min over the timed\n"
            "steps) and device phase medians. Recall and force error are measured against the\n"
            "exact method at the end of the timed steps. A method or metric this library build\n"
@@ -569,5 +593,6 @@ void bench_print_help(void) {
            "  ngrid-bench sweep --table1 --radius 4     # the paper's Table 1 setting\n"
            "  ngrid-bench pareto --particles 65536 --csv pareto.csv\n"
            "  ngrid-bench skip --csv skip.csv\n"
-           "  ngrid-bench stress --csv stress.csv       # exit 1 if a row fails\n");
+           "  ngrid-bench stress --csv stress.csv       # exit 1 if a row fails\n"
+           "  ngrid-bench roofline --csv roofline.csv\n");
 }

@@ -10,6 +10,7 @@
 #define BENCH_CMD_PARETO 2
 #define BENCH_CMD_SKIP 3
 #define BENCH_CMD_STRESS 4
+#define BENCH_CMD_ROOFLINE 5
 
 /* What bench_options_parse found: run, or answer --help / --version, or stop
  * on a usage error (already reported on stderr). */
@@ -47,6 +48,7 @@ typedef struct bench_options {
     int sweep_steps;       /* stress --sweep-steps */
     int sample_every;      /* stress --sample-every */
     const char *scenarios; /* stress --scenarios: names, comma-separated; NULL = all */
+    int mib;               /* roofline --mib: MiB per triad buffer */
 } bench_options;
 
 /* Fills opt with the defaults of `command`, then parses argv[0..argc-1] (the
