@@ -131,6 +131,40 @@ ngrid_add_suite(test_failure ngrid_internal failure)
 target_compile_definitions(test_failure PRIVATE NGRID_CL_SOURCE_DIR="${PROJECT_SOURCE_DIR}/cl")
 ngrid_add_suite(test_determinism ngrid determinism)
 
+# Valgrind memcheck over test_api: no definite leak, no invalid access
+# (about 10 s with PoCL's kernel cache warm). tests/valgrind.supp holds PoCL's,
+# LLVM's and ld.so's own noise. PoCL runs with its SSE4.1 kernel library
+# (POCL_KERNELLIB_NAME=sse41, target "penryn"): under valgrind it sees a
+# Haswell CPU and LLVM's AVX code uses an encoding valgrind 3.19 cannot run
+# (SIGILL in a kernel). A native run of test_api first fills PoCL's kernel
+# cache for that target, which compiling under valgrind would take minutes.
+# Not in the sanitizer builds (valgrind and ASan exclude each other). CI
+# (-Werror) registers it regardless, so a missing valgrind fails there
+# (tools/setup.sh installs it).
+if(NOT NGRID_SANITIZE AND NOT NGRID_FUZZ)
+    find_program(NGRID_VALGRIND valgrind)
+    if(NGRID_VALGRIND OR NGRID_WERROR)
+        if(NOT NGRID_VALGRIND)
+            set(NGRID_VALGRIND valgrind)
+        endif()
+        add_test(NAME test_api_valgrind_kcache COMMAND test_api)
+        add_test(NAME test_api_valgrind
+                 COMMAND ${NGRID_VALGRIND} --tool=memcheck --leak-check=full
+                         --errors-for-leak-kinds=definite --show-leak-kinds=definite
+                         --error-exitcode=1 --num-callers=40
+                         --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp
+                         $<TARGET_FILE:test_api>)
+        set_tests_properties(test_api_valgrind_kcache test_api_valgrind PROPERTIES
+                             LABELS "valgrind;device" ENVIRONMENT "POCL_KERNELLIB_NAME=sse41")
+        set_tests_properties(test_api_valgrind_kcache PROPERTIES
+                             FIXTURES_SETUP ngrid_valgrind_kcache TIMEOUT 600)
+        set_tests_properties(test_api_valgrind PROPERTIES
+                             FIXTURES_REQUIRED ngrid_valgrind_kcache TIMEOUT 900)
+    else()
+        message(STATUS "test_api_valgrind not registered: valgrind not found")
+    endif()
+endif()
+
 # Sanitizer builds: every test of this directory gets the LSan suppressions
 # (the OpenCL runtime's own leaks, tests/lsan.supp) and halts on UB. Tests
 # whose process is not ours (python3 loading libngrid, the install test's
