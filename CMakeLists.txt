@@ -34,6 +34,18 @@ if(NGRID_SANITIZE)
   add_compile_options(${NGRID_SANITIZE_FLAGS})
   add_link_options(${NGRID_SANITIZE_FLAGS})
 endif()
+# -DNGRID_FUZZ=ON (Clang only): the libFuzzer harness tests/fuzz/fuzz_api, a
+# plain target outside ctest; everything gets coverage instrumentation and
+# ASan + UBSan (.ci/run builds build-fuzz this way and runs it for 60 s).
+option(NGRID_FUZZ "Build the libFuzzer harness tests/fuzz (needs Clang)" OFF)
+if(NGRID_FUZZ)
+  if(NOT CMAKE_C_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "NGRID_FUZZ needs Clang (libFuzzer): configure with CC=clang")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(OpenCL REQUIRED)
 find_library(MATH_LIBRARY m)

@@ -165,6 +165,10 @@ if(NOT NGRID_SANITIZE AND NOT NGRID_FUZZ)
     endif()
 endif()
 
+if(NGRID_FUZZ)
+    add_subdirectory(fuzz)
+endif()
+
 # Sanitizer builds: every test of this directory gets the LSan suppressions
 # (the OpenCL runtime's own leaks, tests/lsan.supp) and halts on UB. Tests
 # whose process is not ours (python3 loading libngrid, the install test's
