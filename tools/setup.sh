@@ -22,7 +22,8 @@ done
 
 packages=(build-essential cmake pkg-config ocl-icd-opencl-dev opencl-headers pocl-opencl-icd
           clinfo libcmocka-dev python3 python3-numpy libglfw3-dev libgl-dev libpng-dev
-          xvfb xauth libgl1-mesa-dri)
+          xvfb xauth libgl1-mesa-dri
+          valgrind clang libclang-rt-dev) # .ci/run: memcheck, and libFuzzer for tests/fuzz
 missing=()
 for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
