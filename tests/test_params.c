@@ -47,7 +47,6 @@ static const param_info params[] = {
 };
 #define PARAM_COUNT (sizeof params / sizeof params[0])
 
-
 static int close_to(double a, double b) { return fabs(a - b) <= 1e-12 * fmax(1.0, fabs(b)); }
 
 static void bounds_of(const param_info *p, double *lo, double *hi) {
@@ -152,7 +151,7 @@ static void test_bounds_sane(void **state) {
         {NGRID_PARAM_METHOD, 1, 3}, {NGRID_PARAM_NG_RADIUS, 1, 8},
         {NGRID_PARAM_SORT, 1, 2},   {NGRID_PARAM_INTEGRATOR, 1, 3},
         {NGRID_PARAM_SHAPE, 1, 2},  {NGRID_PARAM_SPECIALIZE, 0, 1},
-        {NGRID_PARAM_WALLS, 0, 1}, {NGRID_PARAM_TIMINGS, 0, 1},
+        {NGRID_PARAM_WALLS, 0, 1},  {NGRID_PARAM_TIMINGS, 0, 1},
     };
     for (size_t i = 0; i < sizeof exact / sizeof exact[0]; i++) {
         double lo, hi;
