@@ -25,9 +25,65 @@ inline void visit(__global const float4 *pos, __global const float4 *vel, uint j
     }
 }
 
+/* The coordinates of every record, one array per axis, padded past the end
+ * with +inf: what the gather's vector prefilter reads. */
+__kernel void ngrid_pack(__global const float4 *pos, __global float *px, __global float *py,
+                         __global float *pz, uint cells) {
+    uint c = get_global_id(0);
+    if (c >= cells) return;
+    float4 p = pos[c];
+    px[c] = p.x;
+    py[c] = p.y;
+#if NG_DIMS == 3
+    pz[c] = p.z;
+#endif
+}
+
+/* Bound on the squared distance of any touching pair (the box's corner for
+ * boxes), a hair over, so the exact test alone decides. */
+inline float touch_guard(float collide_dist, ngrid_physics P) {
+    float corner = SHAPE(P) == SHAPE_BOX ? (float)NG_DIMS : 1.0f;
+    return collide_dist * collide_dist * corner * 1.0001f;
+}
+
+/* Cells row + x .. row + x_end of one lattice row, eight at a time: a
+ * vector test of the squared distances picks the few that may touch; only
+ * those get the exact narrow phase, in increasing x. */
+inline void visit_row(__global const float4 *pos, __global const float4 *vel,
+                      __global const float *px, __global const float *py, __global const float *pz,
+                      uint row, int x, int x_end, uint c, float4 p, float4 v, uint id,
+                      float collide_dist, float guard, float4 *sum, uint *touching,
+                      ngrid_physics P) {
+    const int8 lane = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
+    for (; x <= x_end; x += 8) {
+        uint first = row + (uint)x;
+        float8 dx = vload8(0, px + first) - p.x;
+        float8 dy = vload8(0, py + first) - p.y;
+        float8 d2 = dx * dx + dy * dy;
+#if NG_DIMS == 3
+        float8 dz = vload8(0, pz + first) - p.z;
+        d2 = d2 + dz * dz;
+#endif
+        int8 near = d2 < guard && (lane + x) <= x_end;
+        if (!any(near)) continue;
+        int hits[8];
+        vstore8(near, 0, hits);
+        for (int l = 0; l < 8; l++) {
+            uint j = first + (uint)l;
+            if (hits[l] && j != c) visit(pos, vel, j, p, v, id, collide_dist, sum, touching, P);
+        }
+    }
+}
+
+/* From this radius on, rows of the window are tested eight cells at a time
+ * (2r + 1 >= 7 fills a float8); below it the scalar window is faster. */
+#define ROW_PREFILTER_RADIUS 3
+
 __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *vel,
-                           __global float4 *impulse, __global uint *counts, uint lx, uint ly,
-                           uint lz, int radius_cells, ngrid_physics P) {
+                           __global const float *px, __global const float *py,
+                           __global const float *pz, __global float4 *impulse,
+                           __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
+                           ngrid_physics P) {
     uint c = get_global_id(0);
     if (c >= lx * ly * lz) return;
     float4 p = pos[c];
@@ -38,20 +94,29 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     }
     float4 v = vel[c];
     int cx = (int)(c % lx), cy = (int)((c / lx) % ly), cz = (int)(c / (lx * ly));
-    float collide_dist = 2.0f * P.radius;
-    float4 sum = (float4)(0.0f);
-    uint touching = 0;
+    int r = WINDOW_RADIUS;
 #if NG_DIMS == 3
     int zr = WINDOW_RADIUS;
 #else
     int zr = 0;
 #endif
-    int r = WINDOW_RADIUS;
-    if (cx >= r && cx + r < (int)lx && cy >= r && cy + r < (int)ly && cz >= zr &&
-        cz + zr < (int)lz) {
+    float collide_dist = 2.0f * P.radius;
+    float4 sum = (float4)(0.0f);
+    uint touching = 0;
+    int x0 = max(cx - r, 0), x1 = min(cx + r, (int)lx - 1);
+    int y0 = max(cy - r, 0), y1 = min(cy + r, (int)ly - 1);
+    int z0 = max(cz - zr, 0), z1 = min(cz + zr, (int)lz - 1);
+    /* Every path visits the same cells in the same order: the same bits. */
+    if (r >= ROW_PREFILTER_RADIUS) {
+        float guard = touch_guard(collide_dist, P);
+        for (int z = z0; z <= z1; z++)
+            for (int y = y0; y <= y1; y++)
+                visit_row(pos, vel, px, py, pz, (uint)(y + (int)ly * z) * lx, x0, x1, c, p, v, id,
+                          collide_dist, guard, &sum, &touching, P);
+    } else if (cx >= r && cx + r < (int)lx && cy >= r && cy + r < (int)ly && cz >= zr &&
+               cz + zr < (int)lz) {
         /* Interior: a fixed window at fixed offsets from c (compile-time when
-         * specialized, so the loops unroll and neighbouring work-items read
-         * neighbouring records). */
+         * specialized, so the loops unroll). */
         for (int dz = -zr; dz <= zr; dz++)
             for (int dy = -r; dy <= r; dy++)
                 for (int dx = -r; dx <= r; dx++) {
@@ -61,9 +126,6 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
                 }
     } else {
         /* Border: the window clipped to the lattice. */
-        int x0 = max(cx - r, 0), x1 = min(cx + r, (int)lx - 1);
-        int y0 = max(cy - r, 0), y1 = min(cy + r, (int)ly - 1);
-        int z0 = max(cz - zr, 0), z1 = min(cz + zr, (int)lz - 1);
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++) {
                 uint row = (uint)(y + (int)ly * z) * lx;

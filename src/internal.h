@@ -46,6 +46,7 @@ typedef struct ngridi_kernels {
     cl_kernel sort_step;         /* one global bitonic compare-exchange stage */
     cl_kernel oddeven_lines;     /* incremental sort: odd-even passes per line */
     cl_kernel sort_flags_begin;
+    cl_kernel pack;          /* x, y, z per cell for the gather's prefilter */
     cl_kernel gather;        /* extended Moore gather + collide */
     cl_kernel integrate;     /* external forces, integrator, walls */
     cl_kernel hash;          /* uniform grid: cell per record */
@@ -129,6 +130,7 @@ struct ngrid_sim {
     cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid reorder target */
     int cur;               /* which of pos/vel holds the state */
     cl_mem force;          /* contact impulse per lattice cell, from the gather */
+    cl_mem packed[3];      /* x, y, z per cell (+8 cells of +inf padding), for the gather */
     cl_mem counts;         /* contacts per particle, id order */
     cl_mem staging_pos;    /* count*dims floats in id order, for read/write */
     cl_mem staging_vel;

@@ -227,21 +227,37 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
     return NGRID_OK;
 }
 
+/* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
+#define GATHER_ROW_PREFILTER_RADIUS 3
+
 int ngridi_ng_gather(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
-    cl_kernel k = sim->kernels->gather;
+    const ngridi_kernels *k = sim->kernels;
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
-    cl_uint lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2];
+    cl_uint cells = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2];
     cl_int radius = (cl_int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->force));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->counts));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof lx, &lx));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof ly, &ly));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof lz, &lz));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 7, sizeof radius, &radius));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 8, sizeof phys, &phys));
-    return ngridi_enqueue(sim, k, sim->cells, 0, NGRID_PHASE_GATHER);
+    cl_int err = clSetKernelArg(k->pack, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    for (cl_uint a = 0; a < 3; a++)
+        err |= clSetKernelArg(k->pack, 1 + a, sizeof(cl_mem), &sim->packed[a]);
+    err |= clSetKernelArg(k->pack, 4, sizeof cells, &cells);
+    cl_kernel g = k->gather;
+    err |= clSetKernelArg(g, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(g, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    for (cl_uint a = 0; a < 3; a++)
+        err |= clSetKernelArg(g, 2 + a, sizeof(cl_mem), &sim->packed[a]);
+    err |= clSetKernelArg(g, 5, sizeof(cl_mem), &sim->force);
+    err |= clSetKernelArg(g, 6, sizeof(cl_mem), &sim->counts);
+    err |= clSetKernelArg(g, 7, sizeof lx, &lx);
+    err |= clSetKernelArg(g, 8, sizeof ly, &ly);
+    err |= clSetKernelArg(g, 9, sizeof lz, &lz);
+    err |= clSetKernelArg(g, 10, sizeof radius, &radius);
+    err |= clSetKernelArg(g, 11, sizeof phys, &phys);
+    NGRIDI_CL(ctx, err);
+    /* Only the row prefilter (r >= 3, cl/ngrid_gather.cl) reads the packed
+     * coordinates. */
+    int status = radius >= GATHER_ROW_PREFILTER_RADIUS
+                     ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
+                     : NGRID_OK;
+    return status == NGRID_OK ? ngridi_enqueue(sim, g, cells, 0, NGRID_PHASE_GATHER) : status;
 }
