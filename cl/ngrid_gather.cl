@@ -25,18 +25,28 @@ inline void visit(__global const float4 *pos, __global const float4 *vel, uint j
     }
 }
 
-/* The coordinates of every record, one array per axis, padded past the end
- * with +inf: what the gather's vector prefilter reads. */
-__kernel void ngrid_pack(__global const float4 *pos, __global float *px, __global float *py,
-                         __global float *pz, uint cells) {
+/* The structure-of-arrays copy of the lattice the vector paths read: x, y,
+ * z, vx, vy, vz and the id's bits, each array `stride` floats with NG_ROW_PAD
+ * cells of +inf before and after, so vector loads that reach past a row's or
+ * the lattice's ends stay inside (mirrors NGRIDI_ROW_PAD, src/internal.h). */
+#define NG_ROW_PAD 32
+enum { ROW_PX, ROW_PY, ROW_PZ, ROW_VX, ROW_VY, ROW_VZ, ROW_ID };
+
+__kernel void ngrid_pack(__global const float4 *pos, __global const float4 *vel,
+                         __global float *soa, uint stride, uint cells) {
     uint c = get_global_id(0);
     if (c >= cells) return;
-    float4 p = pos[c];
-    px[c] = p.x;
-    py[c] = p.y;
+    float4 p = pos[c], v = vel[c];
+    __global float *at = soa + NG_ROW_PAD + c;
+    at[ROW_PX * stride] = p.x;
+    at[ROW_PY * stride] = p.y;
+    at[ROW_VX * stride] = v.x;
+    at[ROW_VY * stride] = v.y;
 #if NG_DIMS == 3
-    pz[c] = p.z;
+    at[ROW_PZ * stride] = p.z;
+    at[ROW_VZ * stride] = v.z;
 #endif
+    at[ROW_ID * stride] = p.w;
 }
 
 /* Bound on the squared distance of any touching pair (the box's corner for
@@ -80,8 +90,7 @@ inline void visit_row(__global const float4 *pos, __global const float4 *vel,
 #define ROW_PREFILTER_RADIUS 3
 
 __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *vel,
-                           __global const float *px, __global const float *py,
-                           __global const float *pz, __global float4 *impulse,
+                           __global const float *soa, uint stride, __global float4 *impulse,
                            __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
                            ngrid_physics P) {
     uint c = get_global_id(0);
@@ -109,6 +118,9 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     /* Every path visits the same cells in the same order: the same bits. */
     if (r >= ROW_PREFILTER_RADIUS) {
         float guard = touch_guard(collide_dist, P);
+        __global const float *px = soa + NG_ROW_PAD + ROW_PX * stride;
+        __global const float *py = soa + NG_ROW_PAD + ROW_PY * stride;
+        __global const float *pz = soa + NG_ROW_PAD + ROW_PZ * stride;
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++)
                 visit_row(pos, vel, px, py, pz, (uint)(y + (int)ly * z) * lx, x0, x1, c, p, v, id,

@@ -130,7 +130,9 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
     if (!(d2 < collide_dist * collide_dist * 1.0001f)) return 0;
     float d = sqrt(d2);
     if (!(d < collide_dist)) return 0;
-    *n = d > 0.0f ? rel_pos / d : coincident_direction(id_a, id_b);
+    /* One division, three products: the division dominates vector gathers. */
+    float inv_d = 1.0f / d;
+    *n = d > 0.0f ? rel_pos * inv_d : coincident_direction(id_a, id_b);
     *dist = d;
     return 1;
 }

@@ -217,6 +217,13 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     cl_device_type type = 0;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_TYPE, sizeof type, &type, NULL));
     ctx->is_cpu = (type & CL_DEVICE_TYPE_CPU) != 0;
+    /* The row gather's lanes: 8 where the device's float vectors hold 8 or
+     * more, else 4. On AVX-512, 16 lanes measured no faster than 8
+     * (data/bench/NOTES.md). */
+    cl_uint native = 0;
+    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, sizeof native,
+                                   &native, NULL));
+    ctx->row_width = native >= 8 ? 8 : 4;
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)platform, 0};
     ctx->cl = clCreateContext(props, 1, &device, NULL, NULL, &err);
     NGRIDI_CL(ctx, err);
@@ -269,4 +276,8 @@ const char *ngrid_context_errmsg(const ngrid_context *ctx) {
 void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes) {
     if (!ctx) return;
     ctx->global_mem_bytes = bytes ? bytes : ctx->device_global_mem_bytes;
+}
+
+void ngridi_context_set_row_width(ngrid_context *ctx, uint32_t width) {
+    if (ctx && (width == 4 || width == 8)) ctx->row_width = width;
 }

@@ -46,8 +46,9 @@ typedef struct ngridi_kernels {
     cl_kernel sort_step;         /* one global bitonic compare-exchange stage */
     cl_kernel oddeven_lines;     /* incremental sort: odd-even passes per line */
     cl_kernel sort_flags_begin;
-    cl_kernel pack;          /* x, y, z per cell for the gather's prefilter */
-    cl_kernel gather;        /* extended Moore gather + collide */
+    cl_kernel pack;          /* structure-of-arrays copy of the lattice for the gathers */
+    cl_kernel gather;        /* extended Moore gather + collide, a work-item per cell */
+    cl_kernel gather_rows;   /* the same, a vector lane per cell of a row (CPUs) */
     cl_kernel integrate;     /* external forces, integrator, walls */
     cl_kernel hash;          /* uniform grid: cell per record */
     cl_kernel radix_count;   /* digit histogram per chunk */
@@ -77,8 +78,8 @@ typedef struct ngridi_hash_buffers {
     cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
     cl_mem hist;             /* RADIX_BINS x chunks */
     cl_mem cell_start, cell_end;
-    cl_mem overlap;         /* deepest overlap per record, for the metrics */
-    uint32_t cell_capacity; /* cells the range buffers hold */
+    cl_mem overlap;          /* deepest overlap per record, for the metrics */
+    uint32_t cell_capacity;  /* cells the range buffers hold */
     uint32_t chunks;
 } ngridi_hash_buffers;
 
@@ -106,6 +107,7 @@ struct ngrid_context {
     cl_ulong device_global_mem_bytes;
     cl_ulong max_alloc_bytes;
     int is_cpu;
+    uint32_t row_width; /* lanes of the row gather: 4 or 8 (NG_ROW_WIDTH) */
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
@@ -130,12 +132,14 @@ struct ngrid_sim {
     cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid reorder target */
     int cur;               /* which of pos/vel holds the state */
     cl_mem force;          /* contact impulse per lattice cell, from the gather */
-    cl_mem packed[3];      /* x, y, z per cell (+8 cells of +inf padding), for the gather */
+    cl_mem soa;            /* NGRIDI_SOA_ARRAYS arrays of soa_stride floats (cl/ngrid_gather.cl) */
+    uint32_t soa_stride;   /* cells + 2 NGRIDI_ROW_PAD */
     cl_mem counts;         /* contacts per particle, id order */
     cl_mem staging_pos;    /* count*dims floats in id order, for read/write */
     cl_mem staging_vel;
     uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
     int sort_path;          /* test hook: NGRIDI_SORT_PATH_* */
+    int gather_path;        /* test hook: NGRIDI_GATHER_PATH_* */
     cl_mem sort_changed;    /* one uint: set by a sort pass that moved anything */
     cl_mem sort_flags;      /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
     int lattice_valid;      /* records are in lattice order (not after the uniform grid) */
@@ -276,6 +280,22 @@ enum {
     NGRIDI_SORT_PATH_GLOBAL = 3  /* every stage in global memory */
 };
 
+/* The structure-of-arrays copy of the lattice (cl/ngrid_gather.cl): x, y,
+ * z, vx, vy, vz and the id's bits, each array padded with +inf by
+ * NGRIDI_ROW_PAD cells on both sides (NG_ROW_PAD there). */
+#define NGRIDI_SOA_ARRAYS 7
+#define NGRIDI_ROW_PAD 32
+/* The largest radius the row gather's padding allows: its loads reach
+ * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8. */
+#define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 8 + 1)
+
+/* Which kernel runs the neighborhood grid's gather. */
+enum {
+    NGRIDI_GATHER_PATH_AUTO = 0,  /* rows on CPUs where they apply, cells elsewhere */
+    NGRIDI_GATHER_PATH_CELLS = 1, /* ngrid_gather: a work-item per cell */
+    NGRIDI_GATHER_PATH_ROWS = 2   /* ngrid_gather_rows: a vector lane per cell */
+};
+
 /* ---- test hooks (sim.c): internal, for the test suites ---- */
 
 /* Copies the raw lattice: cells float4 positions (w holds the id's bits;
@@ -286,8 +306,13 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
+/* Forces one NGRIDI_GATHER_PATH_* (ROWS still needs a specialized sphere
+ * scene with r <= NGRIDI_ROW_MAX_RADIUS; otherwise the cells run). */
+void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);
 /* Pretends the device has only `bytes` of global memory (0 restores the
  * real size), so tests can reach NGRID_ERR_OUT_OF_MEMORY. */
 void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes);
+/* Sets the row gather's lanes (4 or 8) for sims created from now on. */
+void ngridi_context_set_row_width(ngrid_context *ctx, uint32_t width);
 
 #endif /* NGRID_INTERNAL_H */

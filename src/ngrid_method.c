@@ -27,7 +27,7 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
 }
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
-    snprintf(buf, cap, "-DNG_DIMS=%u", sim->dims);
+    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u", sim->dims, sim->ctx->row_width);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
     /* Features from the values the kernels will see: floats, so that a
      * double that rounds to 0 does not switch a term on. */
@@ -230,34 +230,52 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
 /* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
 #define GATHER_ROW_PREFILTER_RADIUS 3
 
+/* The row gather vectorizes where the per-cell kernel cannot (PoCL on CPUs);
+ * it has the sphere narrow phase only and padding for radii up to its cap. */
+static int use_row_gather(const ngrid_sim *sim, cl_int radius) {
+    int path = sim->gather_path;
+    if (path == NGRIDI_GATHER_PATH_AUTO)
+        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
+    return path == NGRIDI_GATHER_PATH_ROWS &&
+           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE &&
+           radius <= NGRIDI_ROW_MAX_RADIUS;
+}
+
 int ngridi_ng_gather(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     const ngridi_kernels *k = sim->kernels;
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint cells = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2];
+    cl_uint stride = sim->soa_stride;
     cl_int radius = (cl_int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    int rows = use_row_gather(sim, radius);
     cl_int err = clSetKernelArg(k->pack, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    for (cl_uint a = 0; a < 3; a++)
-        err |= clSetKernelArg(k->pack, 1 + a, sizeof(cl_mem), &sim->packed[a]);
+    err |= clSetKernelArg(k->pack, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    err |= clSetKernelArg(k->pack, 2, sizeof(cl_mem), &sim->soa);
+    err |= clSetKernelArg(k->pack, 3, sizeof stride, &stride);
     err |= clSetKernelArg(k->pack, 4, sizeof cells, &cells);
-    cl_kernel g = k->gather;
-    err |= clSetKernelArg(g, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(g, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
-    for (cl_uint a = 0; a < 3; a++)
-        err |= clSetKernelArg(g, 2 + a, sizeof(cl_mem), &sim->packed[a]);
-    err |= clSetKernelArg(g, 5, sizeof(cl_mem), &sim->force);
-    err |= clSetKernelArg(g, 6, sizeof(cl_mem), &sim->counts);
-    err |= clSetKernelArg(g, 7, sizeof lx, &lx);
-    err |= clSetKernelArg(g, 8, sizeof ly, &ly);
-    err |= clSetKernelArg(g, 9, sizeof lz, &lz);
-    err |= clSetKernelArg(g, 10, sizeof radius, &radius);
-    err |= clSetKernelArg(g, 11, sizeof phys, &phys);
+    cl_kernel g = rows ? k->gather_rows : k->gather;
+    cl_uint arg = 0;
+    if (!rows) {
+        err |= clSetKernelArg(g, arg++, sizeof(cl_mem), &sim->pos[sim->cur]);
+        err |= clSetKernelArg(g, arg++, sizeof(cl_mem), &sim->vel[sim->cur]);
+    }
+    err |= clSetKernelArg(g, arg++, sizeof(cl_mem), &sim->soa);
+    err |= clSetKernelArg(g, arg++, sizeof stride, &stride);
+    err |= clSetKernelArg(g, arg++, sizeof(cl_mem), &sim->force);
+    err |= clSetKernelArg(g, arg++, sizeof(cl_mem), &sim->counts);
+    err |= clSetKernelArg(g, arg++, sizeof lx, &lx);
+    err |= clSetKernelArg(g, arg++, sizeof ly, &ly);
+    err |= clSetKernelArg(g, arg++, sizeof lz, &lz);
+    err |= clSetKernelArg(g, arg++, sizeof radius, &radius);
+    err |= clSetKernelArg(g, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
-    /* Only the row prefilter (r >= 3, cl/ngrid_gather.cl) reads the packed
-     * coordinates. */
-    int status = radius >= GATHER_ROW_PREFILTER_RADIUS
+    /* The per-cell kernel reads the copy only in its row prefilter (r >= 3). */
+    int status = rows || radius >= GATHER_ROW_PREFILTER_RADIUS
                      ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
                      : NGRID_OK;
-    return status == NGRID_OK ? ngridi_enqueue(sim, g, cells, 0, NGRID_PHASE_GATHER) : status;
+    cl_uint width = ctx->row_width;
+    size_t items = rows ? (size_t)(lx + width - 1) / width * ly * lz : cells;
+    return status == NGRID_OK ? ngridi_enqueue(sim, g, items, 0, NGRID_PHASE_GATHER) : status;
 }

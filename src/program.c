@@ -120,6 +120,7 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_counts_values", &k->counts_values},
                  {"ngrid_gather", &k->gather},
                  {"ngrid_pack", &k->pack},
+                 {"ngrid_gather_rows", &k->gather_rows},
                  {"ngrid_integrate", &k->integrate}};
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
         int status = create_kernel(ctx, program, table[i].name, table[i].slot);

@@ -87,8 +87,7 @@ int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
 static void release_buffers(ngrid_sim *sim) {
     cl_mem *all[] = {&sim->pos[0],       &sim->pos[1],     &sim->vel[0],      &sim->vel[1],
                      &sim->force,        &sim->counts,     &sim->staging_pos, &sim->staging_vel,
-                     &sim->sort_changed, &sim->sort_flags, &sim->packed[0],   &sim->packed[1],
-                     &sim->packed[2]};
+                     &sim->sort_changed, &sim->sort_flags, &sim->soa};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;
@@ -99,9 +98,9 @@ static int create_buffers(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     size_t records = (size_t)sim->cells * 4 * sizeof(float);
     size_t staged = (size_t)sim->particle_count * sim->dims * sizeof(float);
-    size_t packed = ((size_t)sim->cells + 8) * sizeof(cl_float);
-    size_t total =
-        5 * records + 2 * staged + 3 * packed + (size_t)sim->particle_count * sizeof(cl_uint);
+    sim->soa_stride = sim->cells + 2 * NGRIDI_ROW_PAD;
+    size_t soa = (size_t)NGRIDI_SOA_ARRAYS * sim->soa_stride * sizeof(cl_float);
+    size_t total = 5 * records + 2 * staged + soa + (size_t)sim->particle_count * sizeof(cl_uint);
     NGRIDI_FAIL_IF(ctx, total > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
                    "%u particles need %zu bytes of device memory; the device has %llu",
                    sim->particle_count, total, (unsigned long long)ctx->global_mem_bytes);
@@ -119,13 +118,13 @@ static int create_buffers(ngrid_sim *sim) {
         status = ngridi_buffer_reserve(ctx, &sim->sort_changed, sizeof(cl_uint));
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &sim->sort_flags, 3 * sizeof(cl_uint));
-    for (int a = 0; a < 3 && status == NGRID_OK; a++) {
-        /* The padding past the last cell stays +inf: never touching. */
+    if (status == NGRID_OK) {
+        /* The padding around the cells stays +inf: never touching. */
         cl_float inf = (cl_float)INFINITY;
-        status = ngridi_buffer_reserve(ctx, &sim->packed[a], packed);
+        status = ngridi_buffer_reserve(ctx, &sim->soa, soa);
         if (status == NGRID_OK)
-            NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->packed[a], &inf, sizeof inf, 0,
-                                               packed, 0, NULL, NULL));
+            NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->soa, &inf, sizeof inf, 0, soa, 0,
+                                               NULL, NULL));
     }
     if (status == NGRID_OK) {
         cl_uint zero = 0;
@@ -476,4 +475,8 @@ void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap) {
 
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path) {
     if (sim) sim->sort_path = path;
+}
+
+void ngridi_sim_set_gather_path(ngrid_sim *sim, int path) {
+    if (sim) sim->gather_path = path;
 }

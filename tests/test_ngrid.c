@@ -340,6 +340,75 @@ static void test_gather_full_window(void **state) {
     check_full_window(ctx, 60, 2);
 }
 
+/* Runs `steps` steps of a scene through one gather kernel and returns the
+ * raw lattice and contact counts it ends with. */
+static void run_gather_path(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t r,
+                            int specialize, int path, const float *pos, const float *vel,
+                            float *lattice, uint32_t *counts) {
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    ngridi_sim_set_gather_path(sim, path);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, r));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    NGT_OK(ctx, ngrid_sim_step(sim, 12));
+    NGT_OK(ctx, ngridi_sim_read_lattice(sim, lattice, NULL, sim->cells));
+    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+    ngrid_sim_destroy(sim);
+}
+
+static void test_gather_paths_agree(void **state) {
+    /* The row kernel (a vector lane per cell, CPUs) and the per-cell kernel
+     * execute the same arithmetic in the same order: the same bits, on rows
+     * that are not a multiple of the vector width, with coincident pairs,
+     * specialized or not, with 4 and 8 lanes. */
+    ngrid_context *ctx = ngt_ctx(state);
+    for (int lattice = 0; lattice < 4; lattice++) {
+        /* 3D 16x16x16 and 8x4x4, 2D 32x32 and 8x8: rows shorter than a vector too. */
+        const uint32_t dims = lattice < 2 ? 3 : 2;
+        const uint32_t n = (const uint32_t[]){3000, 100, 1000, 50}[lattice];
+        ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
+        const size_t cells = probe->cells;
+        const float radius = ngt_radius(probe);
+        ngrid_sim_destroy(probe);
+        float *pos = ngt_alloc(sizeof(float) * n * dims),
+              *vel = ngt_alloc(sizeof(float) * n * dims);
+        ngt_dense_positions(n, dims, radius, 4.0, 17 + dims, pos);
+        uint64_t rng = 5;
+        for (size_t i = 0; i < (size_t)n * dims; i++)
+            vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
+        for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
+            pos[2 * dims + k] = pos[dims + k];
+        float *rows = ngt_alloc(sizeof(float) * 4 * cells),
+              *per_cell = ngt_alloc(sizeof(float) * 4 * cells);
+        uint32_t *rows_counts = ngt_alloc(sizeof(uint32_t) * n),
+                 *cell_counts = ngt_alloc(sizeof(uint32_t) * n);
+        const uint32_t device_width = ctx->row_width;
+        for (uint32_t r = 1; r <= 3; r++) {
+            /* Both lane counts the library picks from (per device). */
+            ngridi_context_set_row_width(ctx, r == 2 ? 12 - device_width : device_width);
+            for (int specialize = 0; specialize <= 1; specialize++) {
+                run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_ROWS, pos, vel,
+                                rows, rows_counts);
+                run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_CELLS, pos, vel,
+                                per_cell, cell_counts);
+                if (memcmp(rows, per_cell, sizeof(float) * 4 * cells) != 0 ||
+                    memcmp(rows_counts, cell_counts, sizeof(uint32_t) * n) != 0)
+                    fail_msg("dims %u r=%u specialize=%d: row and per-cell gathers differ",
+                             (unsigned)dims, (unsigned)r, specialize);
+                assert_true(ngt_sum_counts(rows_counts, n) > 0);
+            }
+        }
+        ngridi_context_set_row_width(ctx, device_width);
+        free(pos);
+        free(vel);
+        free(rows);
+        free(per_cell);
+        free(rows_counts);
+        free(cell_counts);
+    }
+}
+
 static void test_counts_even_paper(void **state) {
     /* Under the default physics the symmetric window keeps the sum even. */
     ngrid_context *ctx = ngt_ctx(state);
@@ -375,6 +444,7 @@ int main(void) {
         cmocka_unit_test(test_gather_2d),
         cmocka_unit_test(test_gather_global_sort),
         cmocka_unit_test(test_gather_full_window),
+        cmocka_unit_test(test_gather_paths_agree),
         cmocka_unit_test(test_counts_even_paper),
     };
     return cmocka_run_group_tests_name("ngrid", tests, ngt_group_setup, ngt_group_teardown);

@@ -295,8 +295,8 @@ static const struct {
     uint32_t dims;
     uint64_t hash;
 } golden[] = {
-    {"pthread", 3, UINT64_C(0x5ef3956464c38460)}, /* PoCL CPU */
-    {"pthread", 2, UINT64_C(0xe1505d2f757eeecb)},
+    {"pthread", 3, UINT64_C(0x5c0d72b95521ba06)}, /* PoCL CPU */
+    {"pthread", 2, UINT64_C(0x8d3f535185b6992d)},
 };
 
 static uint64_t paper_hash(ngrid_context *ctx, uint32_t dims, uint32_t steps) {

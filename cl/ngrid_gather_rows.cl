@@ -1,0 +1,175 @@
+/* The extended Moore gather for CPUs, a lattice row at a time: a work-item
+ * takes ROW_WIDTH neighbouring cells of one row, one per vector lane. For a
+ * window offset the neighbours of those cells are again neighbouring cells,
+ * so each offset is one contiguous vector load per coordinate (from the
+ * structure-of-arrays copy ngrid_pack writes) and the narrow phase runs
+ * on every lane at once: what PoCL cannot get from the per-cell kernel,
+ * whose window loop stays scalar.
+ *
+ * Lane for lane it executes the arithmetic of ngrid_gather (cl/physics.cl's
+ * shape_contact and pair_push for spheres) over the same cells in the same
+ * order, so both kernels give the same bits. Spheres only; boxes use
+ * ngrid_gather. WINDOW_RADIUS is that file's (compile-time when specialized). */
+
+/* NG_ROW_WIDTH, 4 or 8, comes with the build options (per device). */
+#if NG_ROW_WIDTH == 8
+#define ROWF float8
+#define ROWI int8
+#define ROWU uint8
+#define ROW_LOAD vload8
+#define ROW_STORE vstore8
+#define ROW_TO_FLOAT convert_float8
+#define ROW_AS_UINT as_uint8
+#define ROW_LANES (ROWI)(0, 1, 2, 3, 4, 5, 6, 7)
+#else
+#define ROWF float4
+#define ROWI int4
+#define ROWU uint4
+#define ROW_LOAD vload4
+#define ROW_STORE vstore4
+#define ROW_TO_FLOAT convert_float4
+#define ROW_AS_UINT as_uint4
+#define ROW_LANES (ROWI)(0, 1, 2, 3)
+#endif
+
+/* coincident_direction of cl/physics.cl, lane for lane. */
+inline void coincident_directions(ROWU id_a, ROWU id_b, ROWF *dx, ROWF *dy, ROWF *dz) {
+    ROWU lo = min(id_a, id_b), hi = max(id_a, id_b);
+    ROWU h = lo * 0x9E3779B1u ^ (hi + 0x7F4A7C15u) * 0x85EBCA77u;
+    h ^= h >> 15;
+    h *= 0x2C1B3C6Du;
+    h ^= h >> 12;
+    ROWF x = ROW_TO_FLOAT(h & 1023u) - 511.5f;
+    ROWF y = ROW_TO_FLOAT((h >> 10) & 1023u) - 511.5f;
+#if NG_DIMS == 3
+    ROWF z = ROW_TO_FLOAT((h >> 20) & 1023u) - 511.5f;
+    ROWF len = sqrt(x * x + y * y + z * z);
+#else
+    ROWF z = (ROWF)(0.0f);
+    ROWF len = sqrt(x * x + y * y);
+#endif
+    x = x / len;
+    y = y / len;
+    z = z / len;
+    ROWI flip = !(id_a < id_b);
+    *dx = select(x, -x, flip);
+    *dy = select(y, -y, flip);
+    *dz = select(z, -z, flip);
+}
+
+__kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
+                                __global uint *counts, uint lx, uint ly, uint lz,
+                                int radius_cells, ngrid_physics P) {
+    uint chunks = (lx + NG_ROW_WIDTH - 1) / NG_ROW_WIDTH;
+    uint item = get_global_id(0);
+    if (item >= chunks * ly * lz) return;
+    int x0 = (int)((item % chunks) * NG_ROW_WIDTH);
+    int y = (int)((item / chunks) % ly), z = (int)(item / (chunks * ly));
+    /* Signed: window offsets reach before the first cell (into the padding). */
+    int first = (y + (int)ly * z) * (int)lx + x0;
+
+    __global const float *px = soa + NG_ROW_PAD + ROW_PX * stride;
+    __global const float *py = soa + NG_ROW_PAD + ROW_PY * stride;
+    __global const float *pz = soa + NG_ROW_PAD + ROW_PZ * stride;
+    __global const float *vx = soa + NG_ROW_PAD + ROW_VX * stride;
+    __global const float *vy = soa + NG_ROW_PAD + ROW_VY * stride;
+    __global const float *vz = soa + NG_ROW_PAD + ROW_VZ * stride;
+    __global const float *pid = soa + NG_ROW_PAD + ROW_ID * stride;
+
+    const ROWI lane_x = ROW_LANES + x0;
+    ROWU id = ROW_AS_UINT(ROW_LOAD(0, pid + first));
+    ROWI own = lane_x < (int)lx && id < P.particle_count;
+    ROWF p_x = ROW_LOAD(0, px + first), p_y = ROW_LOAD(0, py + first);
+    ROWF v_x = ROW_LOAD(0, vx + first), v_y = ROW_LOAD(0, vy + first);
+#if NG_DIMS == 3
+    ROWF p_z = ROW_LOAD(0, pz + first), v_z = ROW_LOAD(0, vz + first);
+    const int zr = WINDOW_RADIUS, r = WINDOW_RADIUS;
+#else
+    const int zr = 0, r = WINDOW_RADIUS;
+#endif
+    const float collide_dist = 2.0f * P.radius;
+    const float guard = collide_dist * collide_dist * 1.0001f;
+    ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
+    ROWI touching = (ROWI)(0);
+
+    for (int dz = -zr; dz <= zr; dz++) {
+        if (z + dz < 0 || z + dz >= (int)lz) continue;
+        for (int dy = -r; dy <= r; dy++) {
+            if (y + dy < 0 || y + dy >= (int)ly) continue;
+            int row_shift = (int)lx * (dy + (int)ly * dz);
+            for (int dx = -r; dx <= r; dx++) {
+                if (dx == 0 && dy == 0 && dz == 0) continue;
+                int j = first + row_shift + dx;
+                ROWI candidate = own && lane_x + dx >= 0 && lane_x + dx < (int)lx;
+                ROWF rx = ROW_LOAD(0, px + j) - p_x, ry = ROW_LOAD(0, py + j) - p_y;
+#if NG_DIMS == 3
+                ROWF rz = ROW_LOAD(0, pz + j) - p_z;
+                ROWF d2 = rx * rx + ry * ry + rz * rz;
+#else
+                ROWF rz = (ROWF)(0.0f);
+                ROWF d2 = rx * rx + ry * ry;
+#endif
+                ROWI hit = candidate && d2 < guard;
+                if (!any(hit)) continue;
+                ROWF d = sqrt(d2);
+                hit = hit && d < collide_dist;
+                if (!any(hit)) continue;
+                ROWF inv_d = 1.0f / d;
+                ROWF nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
+                ROWI coincident = hit && !(d > 0.0f);
+                if (any(coincident)) {
+                    ROWF cx, cy, cz;
+                    coincident_directions(id, ROW_AS_UINT(ROW_LOAD(0, pid + j)), &cx, &cy, &cz);
+                    nx = select(nx, cx, coincident);
+                    ny = select(ny, cy, coincident);
+                    nz = select(nz, cz, coincident);
+                }
+                ROWF spring = -P.spring * (collide_dist - d);
+                ROWF fx = spring * nx, fy = spring * ny, fz = spring * nz;
+                if (HAS_DAMPING(P) || HAS_SHEAR(P)) {
+                    ROWF ux = ROW_LOAD(0, vx + j) - v_x, uy = ROW_LOAD(0, vy + j) - v_y;
+#if NG_DIMS == 3
+                    ROWF uz = ROW_LOAD(0, vz + j) - v_z;
+                    ROWF along = ux * nx + uy * ny + uz * nz;
+#else
+                    ROWF uz = (ROWF)(0.0f);
+                    ROWF along = ux * nx + uy * ny;
+#endif
+                    if (HAS_DAMPING(P)) {
+                        fx += P.damping * ux;
+                        fy += P.damping * uy;
+                        fz += P.damping * uz;
+                    }
+                    if (HAS_SHEAR(P)) {
+                        fx += P.shear * (ux - along * nx);
+                        fy += P.shear * (uy - along * ny);
+                        fz += P.shear * (uz - along * nz);
+                    }
+                }
+                if (HAS_ATTRACTION(P)) {
+                    fx += P.attraction * rx;
+                    fy += P.attraction * ry;
+                    fz += P.attraction * rz;
+                }
+                sum_x = select(sum_x, sum_x + fx, hit);
+                sum_y = select(sum_y, sum_y + fy, hit);
+                sum_z = select(sum_z, sum_z + fz, hit);
+                touching -= hit; /* a true lane is -1 */
+            }
+        }
+    }
+
+    float lanes_x[NG_ROW_WIDTH], lanes_y[NG_ROW_WIDTH], lanes_z[NG_ROW_WIDTH];
+    uint lanes_id[NG_ROW_WIDTH];
+    int lanes_touching[NG_ROW_WIDTH];
+    ROW_STORE(sum_x, 0, lanes_x);
+    ROW_STORE(sum_y, 0, lanes_y);
+    ROW_STORE(sum_z, 0, lanes_z);
+    ROW_STORE(id, 0, lanes_id);
+    ROW_STORE(touching, 0, lanes_touching);
+    int lanes = min(NG_ROW_WIDTH, (int)lx - x0);
+    for (int l = 0; l < lanes; l++) {
+        impulse[first + l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
+        if (lanes_id[l] < P.particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
+    }
+}
