@@ -1,6 +1,7 @@
 /* The uniform grid (the NVIDIA particles sample's spatial hash, exact): a
  * cell of at least 2R per particle, a stable LSD radix sort of (cell, record)
- * in chunks, cell ranges, and the 27-cell (9 in 2D) collide. */
+ * in chunks, cell ranges, and the 27-cell (9 in 2D) collide, a row of three
+ * cells at a time. */
 
 #define RADIX_BITS 8
 #define RADIX_BINS (1u << RADIX_BITS)
@@ -114,24 +115,27 @@ __kernel void ngrid_reorder(__global const float4 *pos_in, __global const float4
     vel_out[i] = vel_in[from];
 }
 
-/* [start, end) of every occupied cell from the sorted keys; the others stay
- * empty (both zero, filled before). */
-__kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_start,
-                                __global uint *cell_end, uint records, uint cell_count) {
+/* cell_first[c] = the first sorted record whose cell is >= c, for every c
+ * in [0, cell_count]: cell c holds [cell_first[c], cell_first[c + 1]), and
+ * cells in a row of the grid are consecutive, so a run of them is one range.
+ * Record i writes the cells between its predecessor's and its own; every
+ * entry is written once, so nothing needs clearing. */
+__kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_first,
+                                uint records, uint cell_count) {
     uint i = get_global_id(0);
-    if (i >= records) return;
-    uint key = keys[i];
-    if (key >= cell_count) return;
-    if (i == 0 || keys[i - 1] != key) cell_start[key] = i;
-    if (i + 1 == records || keys[i + 1] != key) cell_end[key] = i + 1;
+    if (i > records) return;
+    uint from = i == 0 ? 0u : keys[i - 1] + 1u;
+    uint to = i == records ? cell_count : keys[i]; /* sentinels: cell_count */
+    for (uint c = from; c <= to; c++)
+        cell_first[c] = i;
 }
 
 /* Collide against every particle of the 3^d cells around (clamped at the
  * grid border). Also the deepest overlap per particle, for the metrics. */
 __kernel void ngrid_hash_collide(__global const float4 *pos, __global const float4 *vel,
                                  __global float4 *impulse, __global uint *counts,
-                                 __global float *overlap, __global const uint *cell_start,
-                                 __global const uint *cell_end, uint records, ngrid_grid G,
+                                 __global float *overlap, __global const uint *cell_first,
+                                 uint records, ngrid_grid G,
                                  ngrid_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
@@ -157,19 +161,18 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
     float deepest = 0.0f;
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
-            for (int x = x0; x <= x1; x++) {
-                uint cell = grid_index((int4)(x, y, z, 0), G);
-                uint end = cell_end[cell];
-                for (uint j = cell_start[cell]; j < end; j++) {
-                    if (j == i) continue;
-                    float4 q = pos[j];
-                    float4 rel_pos = dims_mask(q - p), n;
-                    float dist;
-                    if (shape_contact(rel_pos, collide_dist, id, record_id(q), &n, &dist, P)) {
-                        sum += pair_push(n, dist, rel_pos, dims_mask(vel[j] - v), collide_dist, P);
-                        touching++;
-                        deepest = max(deepest, collide_dist - dist);
-                    }
+            /* Cells x0..x1 of this row, in the order the cells are sorted. */
+            uint row = grid_index((int4)(0, y, z, 0), G);
+            uint end = cell_first[row + (uint)x1 + 1u];
+            for (uint j = cell_first[row + (uint)x0]; j < end; j++) {
+                if (j == i) continue;
+                float4 q = pos[j];
+                float4 rel_pos = dims_mask(q - p), n;
+                float dist;
+                if (shape_contact(rel_pos, collide_dist, id, record_id(q), &n, &dist, P)) {
+                    sum += pair_push(n, dist, rel_pos, dims_mask(vel[j] - v), collide_dist, P);
+                    touching++;
+                    deepest = max(deepest, collide_dist - dist);
                 }
             }
         }

@@ -45,8 +45,8 @@ static uint32_t chunk_count(const ngrid_sim *sim) {
 
 void ngridi_hash_release(ngrid_sim *sim) {
     ngridi_hash_buffers *h = &sim->hash;
-    cl_mem *all[] = {&h->keys[0], &h->keys[1],    &h->vals[0],  &h->vals[1],
-                     &h->hist,    &h->cell_start, &h->cell_end, &h->overlap};
+    cl_mem *all[] = {&h->keys[0], &h->keys[1],    &h->vals[0], &h->vals[1],
+                     &h->hist,    &h->cell_first, &h->overlap};
     for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
         if (*all[i]) clReleaseMemObject(*all[i]);
         *all[i] = NULL;
@@ -61,9 +61,8 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
     grid_shape(sim, &grid);
     /* The radius may have changed: regrow the cell ranges when needed. */
     if (h->cell_capacity < grid.cell_count) {
-        if (h->cell_start) clReleaseMemObject(h->cell_start);
-        if (h->cell_end) clReleaseMemObject(h->cell_end);
-        h->cell_start = h->cell_end = NULL;
+        if (h->cell_first) clReleaseMemObject(h->cell_first);
+        h->cell_first = NULL;
         h->cell_capacity = 0;
     }
     size_t records = (size_t)sim->cells * sizeof(cl_uint);
@@ -77,9 +76,8 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
     if (status == NGRID_OK)
         status =
             ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
-    size_t ranges = (size_t)grid.cell_count * sizeof(cl_uint);
-    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_start, ranges);
-    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_end, ranges);
+    size_t ranges = ((size_t)grid.cell_count + 1) * sizeof(cl_uint);
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_first, ranges);
     if (status == NGRID_OK) h->cell_capacity = grid.cell_count;
     return status;
 }
@@ -152,20 +150,14 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
     err |= clSetKernelArg(k->reorder, 4, sizeof(cl_mem), &h->vals[in]);
     err |= clSetKernelArg(k->reorder, 5, sizeof records, &records);
     err |= clSetKernelArg(k->cell_ranges, 0, sizeof(cl_mem), &h->keys[in]);
-    err |= clSetKernelArg(k->cell_ranges, 1, sizeof(cl_mem), &h->cell_start);
-    err |= clSetKernelArg(k->cell_ranges, 2, sizeof(cl_mem), &h->cell_end);
-    err |= clSetKernelArg(k->cell_ranges, 3, sizeof records, &records);
-    err |= clSetKernelArg(k->cell_ranges, 4, sizeof cells, &cells);
+    err |= clSetKernelArg(k->cell_ranges, 1, sizeof(cl_mem), &h->cell_first);
+    err |= clSetKernelArg(k->cell_ranges, 2, sizeof records, &records);
+    err |= clSetKernelArg(k->cell_ranges, 3, sizeof cells, &cells);
     NGRIDI_CL(ctx, err);
     status = ngridi_enqueue(sim, k->reorder, records, 0, phase);
     if (status != NGRID_OK) return status;
     sim->cur = out;
-    cl_uint zero = 0;
-    NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, h->cell_start, &zero, sizeof zero, 0,
-                                       (size_t)cells * sizeof zero, 0, NULL, NULL));
-    NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, h->cell_end, &zero, sizeof zero, 0,
-                                       (size_t)cells * sizeof zero, 0, NULL, NULL));
-    return ngridi_enqueue(sim, k->cell_ranges, records, 0, phase);
+    return ngridi_enqueue(sim, k->cell_ranges, (size_t)records + 1, 0, phase);
 }
 
 int ngridi_hash_collide(ngrid_sim *sim) {
@@ -184,11 +176,10 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     err |= clSetKernelArg(c, 2, sizeof(cl_mem), &sim->force);
     err |= clSetKernelArg(c, 3, sizeof(cl_mem), &sim->counts);
     err |= clSetKernelArg(c, 4, sizeof(cl_mem), &h->overlap);
-    err |= clSetKernelArg(c, 5, sizeof(cl_mem), &h->cell_start);
-    err |= clSetKernelArg(c, 6, sizeof(cl_mem), &h->cell_end);
-    err |= clSetKernelArg(c, 7, sizeof records, &records);
-    err |= clSetKernelArg(c, 8, sizeof grid, &grid);
-    err |= clSetKernelArg(c, 9, sizeof phys, &phys);
+    err |= clSetKernelArg(c, 5, sizeof(cl_mem), &h->cell_first);
+    err |= clSetKernelArg(c, 6, sizeof records, &records);
+    err |= clSetKernelArg(c, 7, sizeof grid, &grid);
+    err |= clSetKernelArg(c, 8, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
     return ngridi_enqueue(sim, c, records, 0, NGRID_PHASE_GATHER);
 }

@@ -77,7 +77,7 @@ typedef struct ngridi_grid {
 typedef struct ngridi_hash_buffers {
     cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
     cl_mem hist;             /* RADIX_BINS x chunks */
-    cl_mem cell_start, cell_end;
+    cl_mem cell_first;       /* first record of each cell, cell_count + 1 entries */
     cl_mem overlap;          /* deepest overlap per record, for the metrics */
     uint32_t cell_capacity;  /* cells the range buffers hold */
     uint32_t chunks;
