@@ -32,6 +32,29 @@
 #define ROW_LANES (ROWI)(0, 1, 2, 3)
 #endif
 
+/* The vector (x, y, z)[j .. j + lanes) - (ox, oy, oz): dims_mask(q - p) of
+ * cl/physics.cl, lane for lane (z is 0 in 2D). */
+inline void row_difference(__global const float *x, __global const float *y,
+                           __global const float *z, int j, ROWF ox, ROWF oy, ROWF oz, ROWF *dx,
+                           ROWF *dy, ROWF *dz) {
+    *dx = ROW_LOAD(0, x + j) - ox;
+    *dy = ROW_LOAD(0, y + j) - oy;
+#if NG_DIMS == 3
+    *dz = ROW_LOAD(0, z + j) - oz;
+#else
+    *dz = (ROWF)(0.0f);
+#endif
+}
+
+/* dot_dims of cl/physics.cl, lane for lane. */
+inline ROWF row_dot(ROWF ax, ROWF ay, ROWF az, ROWF bx, ROWF by, ROWF bz) {
+#if NG_DIMS == 3
+    return ax * bx + ay * by + az * bz;
+#else
+    return ax * bx + ay * by;
+#endif
+}
+
 /* coincident_direction of cl/physics.cl, lane for lane. */
 inline void coincident_directions(ROWU id_a, ROWU id_b, ROWF *dx, ROWF *dy, ROWF *dz) {
     ROWU lo = min(id_a, id_b), hi = max(id_a, id_b);
@@ -85,6 +108,7 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     ROWF p_z = ROW_LOAD(0, pz + first), v_z = ROW_LOAD(0, vz + first);
     const int zr = WINDOW_RADIUS, r = WINDOW_RADIUS;
 #else
+    ROWF p_z = (ROWF)(0.0f), v_z = (ROWF)(0.0f); /* unused: row_difference gives z = 0 */
     const int zr = 0, r = WINDOW_RADIUS;
 #endif
     const float collide_dist = 2.0f * P.radius;
@@ -101,14 +125,9 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
                 if (dx == 0 && dy == 0 && dz == 0) continue;
                 int j = first + row_shift + dx;
                 ROWI candidate = own && lane_x + dx >= 0 && lane_x + dx < (int)lx;
-                ROWF rx = ROW_LOAD(0, px + j) - p_x, ry = ROW_LOAD(0, py + j) - p_y;
-#if NG_DIMS == 3
-                ROWF rz = ROW_LOAD(0, pz + j) - p_z;
-                ROWF d2 = rx * rx + ry * ry + rz * rz;
-#else
-                ROWF rz = (ROWF)(0.0f);
-                ROWF d2 = rx * rx + ry * ry;
-#endif
+                ROWF rx, ry, rz;
+                row_difference(px, py, pz, j, p_x, p_y, p_z, &rx, &ry, &rz);
+                ROWF d2 = row_dot(rx, ry, rz, rx, ry, rz);
                 ROWI hit = candidate && d2 < guard;
                 if (!any(hit)) continue;
                 ROWF d = sqrt(d2);
@@ -127,14 +146,9 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
                 ROWF spring = -P.spring * (collide_dist - d);
                 ROWF fx = spring * nx, fy = spring * ny, fz = spring * nz;
                 if (HAS_DAMPING(P) || HAS_SHEAR(P)) {
-                    ROWF ux = ROW_LOAD(0, vx + j) - v_x, uy = ROW_LOAD(0, vy + j) - v_y;
-#if NG_DIMS == 3
-                    ROWF uz = ROW_LOAD(0, vz + j) - v_z;
-                    ROWF along = ux * nx + uy * ny + uz * nz;
-#else
-                    ROWF uz = (ROWF)(0.0f);
-                    ROWF along = ux * nx + uy * ny;
-#endif
+                    ROWF ux, uy, uz;
+                    row_difference(vx, vy, vz, j, v_x, v_y, v_z, &ux, &uy, &uz);
+                    ROWF along = row_dot(ux, uy, uz, nx, ny, nz);
                     if (HAS_DAMPING(P)) {
                         fx += P.damping * ux;
                         fy += P.damping * uy;
