@@ -120,8 +120,8 @@ __kernel void ngrid_reorder(__global const float4 *pos_in, __global const float4
  * cells in a row of the grid are consecutive, so a run of them is one range.
  * Record i writes the cells between its predecessor's and its own; every
  * entry is written once, so nothing needs clearing. */
-__kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_first,
-                                uint records, uint cell_count) {
+__kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_first, uint records,
+                                uint cell_count) {
     uint i = get_global_id(0);
     if (i > records) return;
     uint from = i == 0 ? 0u : keys[i - 1] + 1u;
@@ -135,8 +135,7 @@ __kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_f
 __kernel void ngrid_hash_collide(__global const float4 *pos, __global const float4 *vel,
                                  __global float4 *impulse, __global uint *counts,
                                  __global float *overlap, __global const uint *cell_first,
-                                 uint records, ngrid_grid G,
-                                 ngrid_physics P) {
+                                 uint records, ngrid_grid G, ngrid_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i];

@@ -81,8 +81,8 @@ inline void coincident_directions(ROWU id_a, ROWU id_b, ROWF *dx, ROWF *dy, ROWF
 }
 
 __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
-                                __global uint *counts, uint lx, uint ly, uint lz,
-                                int radius_cells, ngrid_physics P) {
+                                __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
+                                ngrid_physics P) {
     uint chunks = (lx + NG_ROW_WIDTH - 1) / NG_ROW_WIDTH;
     uint item = get_global_id(0);
     if (item >= chunks * ly * lz) return;
