@@ -28,8 +28,8 @@ inline void visit(__global const float4 *pos, __global const float4 *vel, uint j
 /* The structure-of-arrays copy of the lattice the vector paths read: x, y,
  * z, vx, vy, vz and the id's bits, each array `stride` floats with NG_ROW_PAD
  * cells of +inf before and after, so vector loads that reach past a row's or
- * the lattice's ends stay inside (mirrors NGRIDI_ROW_PAD, src/internal.h). */
-#define NG_ROW_PAD 32
+ * the lattice's ends stay inside. NG_ROW_PAD comes with the build options
+ * (NGRIDI_ROW_PAD, src/internal.h). */
 enum { ROW_PX, ROW_PY, ROW_PZ, ROW_VX, ROW_VY, ROW_VZ, ROW_ID };
 
 __kernel void ngrid_pack(__global const float4 *pos, __global const float4 *vel,

@@ -282,7 +282,7 @@ enum {
 
 /* The structure-of-arrays copy of the lattice (cl/ngrid_gather.cl): x, y,
  * z, vx, vy, vz and the id's bits, each array padded with +inf by
- * NGRIDI_ROW_PAD cells on both sides (NG_ROW_PAD there). */
+ * NGRIDI_ROW_PAD cells on both sides (passed to the kernels as NG_ROW_PAD). */
 #define NGRIDI_SOA_ARRAYS 7
 #define NGRIDI_ROW_PAD 32
 /* The largest radius the row gather's padding allows: its loads reach
@@ -306,8 +306,8 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
-/* Forces one NGRIDI_GATHER_PATH_* (ROWS still needs a specialized sphere
- * scene with r <= NGRIDI_ROW_MAX_RADIUS; otherwise the cells run). */
+/* Forces one NGRIDI_GATHER_PATH_* (ROWS still needs spheres and
+ * r <= NGRIDI_ROW_MAX_RADIUS; otherwise the cells run). */
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);
 /* Pretends the device has only `bytes` of global memory (0 restores the
  * real size), so tests can reach NGRID_ERR_OUT_OF_MEMORY. */

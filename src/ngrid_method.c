@@ -27,7 +27,8 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
 }
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
-    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u", sim->dims, sim->ctx->row_width);
+    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d", sim->dims,
+             sim->ctx->row_width, NGRIDI_ROW_PAD);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
     /* Features from the values the kernels will see: floats, so that a
      * double that rounds to 0 does not switch a term on. */

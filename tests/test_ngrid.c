@@ -340,7 +340,7 @@ static void test_gather_full_window(void **state) {
     check_full_window(ctx, 60, 2);
 }
 
-/* Runs `steps` steps of a scene through one gather kernel and returns the
+/* Runs 12 steps from (pos, vel) through one gather kernel and returns the
  * raw lattice and contact counts it ends with. */
 static void run_gather_path(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t r,
                             int specialize, int path, const float *pos, const float *vel,
