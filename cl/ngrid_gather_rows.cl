@@ -16,7 +16,7 @@
 #define ROWF float8
 #define ROWI int8
 #define ROWU uint8
-#define ROW_LOAD vload8
+#define ROW_VLOAD vload8
 #define ROW_STORE vstore8
 #define ROW_TO_FLOAT convert_float8
 #define ROW_AS_UINT as_uint8
@@ -25,11 +25,30 @@
 #define ROWF float4
 #define ROWI int4
 #define ROWU uint4
-#define ROW_LOAD vload4
+#define ROW_VLOAD vload4
 #define ROW_STORE vstore4
 #define ROW_TO_FLOAT convert_float4
 #define ROW_AS_UINT as_uint4
 #define ROW_LANES (ROWI)(0, 1, 2, 3)
+#endif
+
+/* PoCL builds vloadn from a float pointer out of 8-byte loads and shuffles,
+ * and any() out of a chain of branches; where clang compiles the kernels, a
+ * vector type with the alignment of its element gives one unaligned load,
+ * and the or-reduction one mask test. */
+#if defined(__clang__)
+typedef float row_unaligned __attribute__((ext_vector_type(NG_ROW_WIDTH), aligned(4)));
+#define ROW_LOAD(p) (*(__global const row_unaligned *)(p))
+#else
+#define ROW_LOAD(p) ROW_VLOAD(0, p)
+#endif
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_reduce_or)
+#define ROW_ANY(mask) (__builtin_reduce_or(mask) < 0)
+#endif
+#endif
+#ifndef ROW_ANY
+#define ROW_ANY(mask) any(mask)
 #endif
 
 /* The vector (x, y, z)[j .. j + lanes) - (ox, oy, oz): dims_mask(q - p) of
@@ -37,10 +56,10 @@
 inline void row_difference(__global const float *x, __global const float *y,
                            __global const float *z, int j, ROWF ox, ROWF oy, ROWF oz, ROWF *dx,
                            ROWF *dy, ROWF *dz) {
-    *dx = ROW_LOAD(0, x + j) - ox;
-    *dy = ROW_LOAD(0, y + j) - oy;
+    *dx = ROW_LOAD(x + j) - ox;
+    *dy = ROW_LOAD(y + j) - oy;
 #if NG_DIMS == 3
-    *dz = ROW_LOAD(0, z + j) - oz;
+    *dz = ROW_LOAD(z + j) - oz;
 #else
     *dz = (ROWF)(0.0f);
 #endif
@@ -100,12 +119,12 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     __global const float *pid = soa + NG_ROW_PAD + ROW_ID * stride;
 
     const ROWI lane_x = ROW_LANES + x0;
-    ROWU id = ROW_AS_UINT(ROW_LOAD(0, pid + first));
+    ROWU id = ROW_AS_UINT(ROW_LOAD(pid + first));
     ROWI own = lane_x < (int)lx && id < P.particle_count;
-    ROWF p_x = ROW_LOAD(0, px + first), p_y = ROW_LOAD(0, py + first);
-    ROWF v_x = ROW_LOAD(0, vx + first), v_y = ROW_LOAD(0, vy + first);
+    ROWF p_x = ROW_LOAD(px + first), p_y = ROW_LOAD(py + first);
+    ROWF v_x = ROW_LOAD(vx + first), v_y = ROW_LOAD(vy + first);
 #if NG_DIMS == 3
-    ROWF p_z = ROW_LOAD(0, pz + first), v_z = ROW_LOAD(0, vz + first);
+    ROWF p_z = ROW_LOAD(pz + first), v_z = ROW_LOAD(vz + first);
     const int zr = WINDOW_RADIUS, r = WINDOW_RADIUS;
 #else
     ROWF p_z = (ROWF)(0.0f), v_z = (ROWF)(0.0f); /* unused: row_difference gives z = 0 */
@@ -129,16 +148,16 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
                 row_difference(px, py, pz, j, p_x, p_y, p_z, &rx, &ry, &rz);
                 ROWF d2 = row_dot(rx, ry, rz, rx, ry, rz);
                 ROWI hit = candidate && d2 < guard;
-                if (!any(hit)) continue;
+                if (!ROW_ANY(hit)) continue;
                 ROWF d = sqrt(d2);
                 hit = hit && d < collide_dist;
-                if (!any(hit)) continue;
+                if (!ROW_ANY(hit)) continue;
                 ROWF inv_d = 1.0f / d;
                 ROWF nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
                 ROWI coincident = hit && !(d > 0.0f);
-                if (any(coincident)) {
+                if (ROW_ANY(coincident)) {
                     ROWF cx, cy, cz;
-                    coincident_directions(id, ROW_AS_UINT(ROW_LOAD(0, pid + j)), &cx, &cy, &cz);
+                    coincident_directions(id, ROW_AS_UINT(ROW_LOAD(pid + j)), &cx, &cy, &cz);
                     nx = select(nx, cx, coincident);
                     ny = select(ny, cy, coincident);
                     nz = select(nz, cz, coincident);
