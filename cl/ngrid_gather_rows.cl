@@ -51,6 +51,14 @@ typedef float row_unaligned __attribute__((ext_vector_type(NG_ROW_WIDTH), aligne
 #define ROW_ANY(mask) any(mask)
 #endif
 
+/* The largest window radius the kernel sees (NGRIDI_ROW_MAX_RADIUS when
+ * generic). */
+#ifdef NG_RADIUS
+#define ROW_RADIUS_CAP NG_RADIUS
+#else
+#define ROW_RADIUS_CAP (NG_ROW_PAD - 8 + 1)
+#endif
+
 /* The vector (x, y, z)[j .. j + lanes) - (ox, oy, oz): dims_mask(q - p) of
  * cl/physics.cl, lane for lane (z is 0 in 2D). */
 inline void row_difference(__global const float *x, __global const float *y,
@@ -134,24 +142,35 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     const float guard = collide_dist * collide_dist * 1.0001f;
     ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
     ROWI touching = (ROWI)(0);
+    /* Which lanes have a cell dx along their row: it depends on dx only. */
+    ROWI column_ok[2 * ROW_RADIUS_CAP + 1];
+#ifdef NG_RADIUS
+#pragma unroll
+#endif
+    for (int dx = -r; dx <= r; dx++)
+        column_ok[dx + r] = own && lane_x + dx >= 0 && lane_x + dx < (int)lx;
 
     for (int dz = -zr; dz <= zr; dz++) {
         if (z + dz < 0 || z + dz >= (int)lz) continue;
+#ifdef NG_RADIUS
+#pragma unroll
+#endif
         for (int dy = -r; dy <= r; dy++) {
             if (y + dy < 0 || y + dy >= (int)ly) continue;
             int row_shift = (int)lx * (dy + (int)ly * dz);
+#ifdef NG_RADIUS
+#pragma unroll
+#endif
             for (int dx = -r; dx <= r; dx++) {
                 if (dx == 0 && dy == 0 && dz == 0) continue;
                 int j = first + row_shift + dx;
-                ROWI candidate = own && lane_x + dx >= 0 && lane_x + dx < (int)lx;
                 ROWF rx, ry, rz;
                 row_difference(px, py, pz, j, p_x, p_y, p_z, &rx, &ry, &rz);
                 ROWF d2 = row_dot(rx, ry, rz, rx, ry, rz);
-                ROWI hit = candidate && d2 < guard;
+                ROWI hit = column_ok[dx + r] && d2 < guard;
                 if (!ROW_ANY(hit)) continue;
                 ROWF d = sqrt(d2);
-                hit = hit && d < collide_dist;
-                if (!ROW_ANY(hit)) continue;
+                hit = hit && d < collide_dist; /* nearly always as before: no branch */
                 ROWF inv_d = 1.0f / d;
                 ROWF nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
                 ROWI coincident = hit && !(d > 0.0f);
