@@ -1,7 +1,7 @@
 /* The uniform grid (the NVIDIA particles sample's spatial hash, exact): a
  * cell of at least 2R per particle, a stable LSD radix sort of (cell, record)
  * in chunks, cell ranges, and the 27-cell (9 in 2D) collide, a row of three
- * cells at a time. */
+ * cells at a time (on CPUs a vector lane per record, ngrid_hash_collide_lanes). */
 
 #define RADIX_BITS 8
 #define RADIX_BINS (1u << RADIX_BITS)
@@ -179,6 +179,129 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
     impulse[i] = sum;
     counts[id] = touching;
     overlap[i] = deepest;
+}
+
+/* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
+#if NG_ROW_WIDTH == 8
+#define LANES_OF(a, c) (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c)
+#define LANES_U(a) (ROWU)(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7])
+#else
+#define LANES_OF(a, c) (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c)
+#define LANES_U(a) (ROWU)(a[0], a[1], a[2], a[3])
+#endif
+
+/* ngrid_hash_collide for CPUs, where its loop stays scalar and its distance
+ * test is a branch per candidate: a work-item takes NG_ROW_WIDTH consecutive
+ * sorted records, one per vector lane, and walks their rows of cells
+ * together, step k testing the k-th record of each lane's range (its
+ * records loaded and transposed into lanes). Each lane visits its
+ * candidates in the scalar kernel's order and lanes_push repeats its
+ * arithmetic: the same bits. Spheres only; boxes use ngrid_hash_collide. */
+__kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global const float4 *vel,
+                                       __global float4 *impulse, __global uint *counts,
+                                       __global float *overlap, __global const uint *cell_first,
+                                       uint records, ngrid_grid G, ngrid_physics P) {
+    uint base = get_global_id(0) * NG_ROW_WIDTH;
+    if (base >= records) return;
+    float4 own_p[NG_ROW_WIDTH], own_v[NG_ROW_WIDTH];
+    int4 cell[NG_ROW_WIDTH];
+    uint self[NG_ROW_WIDTH];
+#pragma unroll
+    for (int l = 0; l < NG_ROW_WIDTH; l++) {
+        self[l] = min(base + (uint)l, records - 1u); /* lanes past the end: inactive */
+        own_p[l] = pos[self[l]];
+        own_v[l] = vel[self[l]];
+        cell[l] = grid_cell(own_p[l], G);
+    }
+    ROWU lane_i = LANES_U(self);
+    ROWU id = ROW_AS_UINT(LANES_OF(own_p, w));
+    ROWI active = (ROW_LANES + (int)base) < (int)records && id < P.particle_count;
+    ROWF p_x = LANES_OF(own_p, x), p_y = LANES_OF(own_p, y), p_z = LANES_OF(own_p, z);
+    ROWF v_x = LANES_OF(own_v, x), v_y = LANES_OF(own_v, y), v_z = LANES_OF(own_v, z);
+    const float collide_dist = 2.0f * P.radius;
+    const float guard = collide_dist * collide_dist * 1.0001f;
+    ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
+    ROWF deepest = (ROWF)(0.0f);
+    ROWI touching = (ROWI)(0);
+#if NG_DIMS == 3
+    const int zr = 1;
+#else
+    const int zr = 0;
+#endif
+    for (int dz = -zr; dz <= zr; dz++) {
+        for (int dy = -1; dy <= 1; dy++) {
+            /* Each lane's range of sorted records in its row of three cells
+             * (empty off the grid), as the scalar kernel's clamped loops. */
+            uint first[NG_ROW_WIDTH], len[NG_ROW_WIDTH];
+            uint most = 0;
+#pragma unroll
+            for (int l = 0; l < NG_ROW_WIDTH; l++) {
+                int y = cell[l].y + dy, z = cell[l].z + dz;
+                first[l] = 0;
+                len[l] = 0;
+                if (y >= 0 && y < (int)G.size[1] && z >= 0 && z < (int)G.size[2]) {
+                    int x0 = max(cell[l].x - 1, 0), x1 = min(cell[l].x + 1, (int)G.size[0] - 1);
+                    uint row = grid_index((int4)(0, y, z, 0), G);
+                    first[l] = cell_first[row + (uint)x0];
+                    len[l] = cell_first[row + (uint)x1 + 1u] - first[l];
+                }
+                most = max(most, len[l]);
+            }
+            ROWU from = LANES_U(first), count = LANES_U(len);
+            for (uint k = 0; k < most; k++) {
+                ROWU j = from + k;
+                ROWI near = active && k < count && j != lane_i;
+                uint at[NG_ROW_WIDTH];
+                ROW_STORE(select(lane_i, j, near), 0, at); /* idle lanes read their own */
+                float4 q[NG_ROW_WIDTH];
+#pragma unroll
+                for (int l = 0; l < NG_ROW_WIDTH; l++)
+                    q[l] = pos[at[l]];
+                ROWF rx = LANES_OF(q, x) - p_x, ry = LANES_OF(q, y) - p_y;
+#if NG_DIMS == 3
+                ROWF rz = LANES_OF(q, z) - p_z;
+#else
+                ROWF rz = (ROWF)(0.0f);
+#endif
+                ROWF d2 = row_dot(rx, ry, rz, rx, ry, rz);
+                near = near && d2 < guard;
+                if (!ROW_ANY(near)) continue;
+                ROWF ux = (ROWF)(0.0f), uy = (ROWF)(0.0f), uz = (ROWF)(0.0f), depth;
+                if (HAS_DAMPING(P) || HAS_SHEAR(P)) {
+                    float4 u[NG_ROW_WIDTH];
+#pragma unroll
+                    for (int l = 0; l < NG_ROW_WIDTH; l++)
+                        u[l] = vel[at[l]];
+                    ux = LANES_OF(u, x) - v_x;
+                    uy = LANES_OF(u, y) - v_y;
+#if NG_DIMS == 3
+                    uz = LANES_OF(u, z) - v_z;
+#endif
+                }
+                ROWI hit =
+                    lanes_push(rx, ry, rz, d2, near, ux, uy, uz, id, ROW_AS_UINT(LANES_OF(q, w)),
+                               collide_dist, &sum_x, &sum_y, &sum_z, &depth, P);
+                deepest = select(deepest, max(deepest, depth), hit);
+                touching -= hit; /* a true lane is -1 */
+            }
+        }
+    }
+    float lanes_x[NG_ROW_WIDTH], lanes_y[NG_ROW_WIDTH], lanes_z[NG_ROW_WIDTH];
+    float lanes_deepest[NG_ROW_WIDTH];
+    uint lanes_id[NG_ROW_WIDTH];
+    int lanes_touching[NG_ROW_WIDTH];
+    ROW_STORE(sum_x, 0, lanes_x);
+    ROW_STORE(sum_y, 0, lanes_y);
+    ROW_STORE(sum_z, 0, lanes_z);
+    ROW_STORE(deepest, 0, lanes_deepest);
+    ROW_STORE(id, 0, lanes_id);
+    ROW_STORE(touching, 0, lanes_touching);
+    uint lanes = min((uint)NG_ROW_WIDTH, records - base);
+    for (uint l = 0; l < lanes; l++) {
+        impulse[base + l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
+        overlap[base + l] = lanes_deepest[l];
+        if (lanes_id[l] < P.particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
+    }
 }
 
 /* All pairs, tiled through local memory: the O(n^2) reference. */

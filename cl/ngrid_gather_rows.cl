@@ -107,6 +107,54 @@ inline void coincident_directions(ROWU id_a, ROWU id_b, ROWF *dx, ROWF *dy, ROWF
     *dz = select(z, -z, flip);
 }
 
+/* The sphere contact terms of the lanes in `near` (their squared distance
+ * d2 below the guard), lane for lane as cl/physics.cl's shape_contact and
+ * pair_push: r = q - p, u = vq - vp (read only with damping or shear; z = 0
+ * in 2D). Adds them to the sums of the lanes that touch, which it returns;
+ * *depth = 2R - |r| (meaningful on those lanes). The row gather and the
+ * uniform grid's lane collide (cl/hash.cl) share it. */
+inline ROWI lanes_push(ROWF rx, ROWF ry, ROWF rz, ROWF d2, ROWI near, ROWF ux, ROWF uy, ROWF uz,
+                       ROWU id_a, ROWU id_b, float collide_dist, ROWF *sum_x, ROWF *sum_y,
+                       ROWF *sum_z, ROWF *depth, ngrid_physics P) {
+    ROWF d = sqrt(d2);
+    ROWI hit = near && d < collide_dist;
+    ROWF inv_d = 1.0f / d;
+    ROWF nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
+    ROWI coincident = hit && !(d > 0.0f);
+    if (ROW_ANY(coincident)) {
+        ROWF cx, cy, cz;
+        coincident_directions(id_a, id_b, &cx, &cy, &cz);
+        nx = select(nx, cx, coincident);
+        ny = select(ny, cy, coincident);
+        nz = select(nz, cz, coincident);
+    }
+    ROWF spring = -P.spring * (collide_dist - d);
+    ROWF fx = spring * nx, fy = spring * ny, fz = spring * nz;
+    if (HAS_DAMPING(P) || HAS_SHEAR(P)) {
+        ROWF along = row_dot(ux, uy, uz, nx, ny, nz);
+        if (HAS_DAMPING(P)) {
+            fx += P.damping * ux;
+            fy += P.damping * uy;
+            fz += P.damping * uz;
+        }
+        if (HAS_SHEAR(P)) {
+            fx += P.shear * (ux - along * nx);
+            fy += P.shear * (uy - along * ny);
+            fz += P.shear * (uz - along * nz);
+        }
+    }
+    if (HAS_ATTRACTION(P)) {
+        fx += P.attraction * rx;
+        fy += P.attraction * ry;
+        fz += P.attraction * rz;
+    }
+    *sum_x = select(*sum_x, *sum_x + fx, hit);
+    *sum_y = select(*sum_y, *sum_y + fy, hit);
+    *sum_z = select(*sum_z, *sum_z + fz, hit);
+    *depth = collide_dist - d;
+    return hit;
+}
+
 __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
                                 __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
                                 ngrid_physics P) {
@@ -167,45 +215,14 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
                 ROWF rx, ry, rz;
                 row_difference(px, py, pz, j, p_x, p_y, p_z, &rx, &ry, &rz);
                 ROWF d2 = row_dot(rx, ry, rz, rx, ry, rz);
-                ROWI hit = column_ok[dx + r] && d2 < guard;
-                if (!ROW_ANY(hit)) continue;
-                ROWF d = sqrt(d2);
-                hit = hit && d < collide_dist; /* nearly always as before: no branch */
-                ROWF inv_d = 1.0f / d;
-                ROWF nx = rx * inv_d, ny = ry * inv_d, nz = rz * inv_d;
-                ROWI coincident = hit && !(d > 0.0f);
-                if (ROW_ANY(coincident)) {
-                    ROWF cx, cy, cz;
-                    coincident_directions(id, ROW_AS_UINT(ROW_LOAD(pid + j)), &cx, &cy, &cz);
-                    nx = select(nx, cx, coincident);
-                    ny = select(ny, cy, coincident);
-                    nz = select(nz, cz, coincident);
-                }
-                ROWF spring = -P.spring * (collide_dist - d);
-                ROWF fx = spring * nx, fy = spring * ny, fz = spring * nz;
-                if (HAS_DAMPING(P) || HAS_SHEAR(P)) {
-                    ROWF ux, uy, uz;
+                ROWI near = column_ok[dx + r] && d2 < guard;
+                if (!ROW_ANY(near)) continue;
+                ROWF ux = (ROWF)(0.0f), uy = (ROWF)(0.0f), uz = (ROWF)(0.0f), depth;
+                if (HAS_DAMPING(P) || HAS_SHEAR(P))
                     row_difference(vx, vy, vz, j, v_x, v_y, v_z, &ux, &uy, &uz);
-                    ROWF along = row_dot(ux, uy, uz, nx, ny, nz);
-                    if (HAS_DAMPING(P)) {
-                        fx += P.damping * ux;
-                        fy += P.damping * uy;
-                        fz += P.damping * uz;
-                    }
-                    if (HAS_SHEAR(P)) {
-                        fx += P.shear * (ux - along * nx);
-                        fy += P.shear * (uy - along * ny);
-                        fz += P.shear * (uz - along * nz);
-                    }
-                }
-                if (HAS_ATTRACTION(P)) {
-                    fx += P.attraction * rx;
-                    fy += P.attraction * ry;
-                    fz += P.attraction * rz;
-                }
-                sum_x = select(sum_x, sum_x + fx, hit);
-                sum_y = select(sum_y, sum_y + fy, hit);
-                sum_z = select(sum_z, sum_z + fz, hit);
+                ROWI hit =
+                    lanes_push(rx, ry, rz, d2, near, ux, uy, uz, id, ROW_AS_UINT(ROW_LOAD(pid + j)),
+                               collide_dist, &sum_x, &sum_y, &sum_z, &depth, P);
                 touching -= hit; /* a true lane is -1 */
             }
         }

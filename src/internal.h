@@ -46,20 +46,21 @@ typedef struct ngridi_kernels {
     cl_kernel sort_step;         /* one global bitonic compare-exchange stage */
     cl_kernel oddeven_lines;     /* incremental sort: odd-even passes per line */
     cl_kernel sort_flags_begin;
-    cl_kernel pack;          /* structure-of-arrays copy of the lattice for the gathers */
-    cl_kernel gather;        /* extended Moore gather + collide, a work-item per cell */
-    cl_kernel gather_rows;   /* the same, a vector lane per cell of a row (CPUs) */
-    cl_kernel integrate;     /* external forces, integrator, walls */
-    cl_kernel hash;          /* uniform grid: cell per record */
-    cl_kernel radix_count;   /* digit histogram per chunk */
-    cl_kernel scan;          /* exclusive prefix sum, one work-group */
-    cl_kernel radix_scatter; /* stable scatter per chunk */
-    cl_kernel reorder;       /* records into cell order */
-    cl_kernel cell_ranges;   /* [start, end) per cell */
-    cl_kernel hash_collide;  /* 27-cell (9 in 2D) collide */
-    cl_kernel brute_collide; /* all pairs, tiled */
-    cl_kernel metric_values; /* energies and counts per record */
-    cl_kernel scatter_by_id; /* impulses into id order */
+    cl_kernel pack;               /* structure-of-arrays copy of the lattice for the gathers */
+    cl_kernel gather;             /* extended Moore gather + collide, a work-item per cell */
+    cl_kernel gather_rows;        /* the same, a vector lane per cell of a row (CPUs) */
+    cl_kernel integrate;          /* external forces, integrator, walls */
+    cl_kernel hash;               /* uniform grid: cell per record */
+    cl_kernel radix_count;        /* digit histogram per chunk */
+    cl_kernel scan;               /* exclusive prefix sum, one work-group */
+    cl_kernel radix_scatter;      /* stable scatter per chunk */
+    cl_kernel reorder;            /* records into cell order */
+    cl_kernel cell_ranges;        /* [start, end) per cell */
+    cl_kernel hash_collide;       /* 27-cell (9 in 2D) collide */
+    cl_kernel hash_collide_lanes; /* the same, a vector lane per record (CPUs) */
+    cl_kernel brute_collide;      /* all pairs, tiled */
+    cl_kernel metric_values;      /* energies and counts per record */
+    cl_kernel scatter_by_id;      /* impulses into id order */
     cl_kernel force_error_values;
     cl_kernel reduce; /* partial sums or maxima per work-group */
     cl_kernel counts_values;
@@ -289,11 +290,12 @@ enum {
  * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8. */
 #define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 8 + 1)
 
-/* Which kernel runs the neighborhood grid's gather. */
+/* Which kernel runs the neighborhood grid's gather, and the uniform grid's
+ * collide (spheres: ngrid_hash_collide_lanes for ROWS, else ngrid_hash_collide). */
 enum {
-    NGRIDI_GATHER_PATH_AUTO = 0,  /* rows on CPUs where they apply, cells elsewhere */
-    NGRIDI_GATHER_PATH_CELLS = 1, /* ngrid_gather: a work-item per cell */
-    NGRIDI_GATHER_PATH_ROWS = 2   /* ngrid_gather_rows: a vector lane per cell */
+    NGRIDI_GATHER_PATH_AUTO = 0,  /* rows (lanes) on CPUs where they apply, cells elsewhere */
+    NGRIDI_GATHER_PATH_CELLS = 1, /* ngrid_gather: a work-item per cell (UG: per record) */
+    NGRIDI_GATHER_PATH_ROWS = 2   /* ngrid_gather_rows: a vector lane per cell (UG: per record) */
 };
 
 /* ---- test hooks (sim.c): internal, for the test suites ---- */
@@ -306,8 +308,8 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
-/* Forces one NGRIDI_GATHER_PATH_* (ROWS still needs spheres and
- * r <= NGRIDI_ROW_MAX_RADIUS; otherwise the cells run). */
+/* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
+ * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);
 /* Pretends the device has only `bytes` of global memory (0 restores the
  * real size), so tests can reach NGRID_ERR_OUT_OF_MEMORY. */

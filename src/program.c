@@ -112,6 +112,7 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_reorder", &k->reorder},
                  {"ngrid_cell_ranges", &k->cell_ranges},
                  {"ngrid_hash_collide", &k->hash_collide},
+                 {"ngrid_hash_collide_lanes", &k->hash_collide_lanes},
                  {"ngrid_brute_collide", &k->brute_collide},
                  {"ngrid_metric_values", &k->metric_values},
                  {"ngrid_scatter_by_id", &k->scatter_by_id},

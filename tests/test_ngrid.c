@@ -1,7 +1,9 @@
 /* test_ngrid: the neighborhood grid itself, through the internal hooks:
  * lattice shape, the sorted state after a full sort (local-memory and
  * global-memory paths, ties, sentinels), and gather completeness: the device
- * finds exactly the contacts of the extended Moore window, no more, no less. */
+ * finds exactly the contacts of the extended Moore window, no more, no less.
+ * Also that the vector (CPU) kernels of both grids give the per-cell
+ * kernels' bits. */
 #include "test_util.h"
 
 #include "internal.h"
@@ -409,6 +411,87 @@ static void test_gather_paths_agree(void **state) {
     }
 }
 
+/* Runs `steps` uniform-grid steps from (pos, vel) with one collide kernel
+ * and returns the state and contact counts it ends with. */
+static void run_collide_path(ngrid_context *ctx, uint32_t n, uint32_t dims, int specialize,
+                             int path, int steps, const float *pos, const float *vel,
+                             float *pos_out, float *vel_out, uint32_t *counts) {
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    ngridi_sim_set_gather_path(sim, path);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    NGT_OK(ctx, ngrid_sim_step(sim, steps));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, pos_out, vel_out, n));
+    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+    ngrid_sim_destroy(sim);
+}
+
+static void test_collide_paths_agree(void **state) {
+    /* The uniform grid's lane collide (a vector lane per record, CPUs) visits
+     * each particle's candidates in the per-record kernel's order with the
+     * same arithmetic: the same bits, with 4 and 8 lanes, specialized or not,
+     * with ranges longer than a vector (a crowd of 40 within R of a point)
+     * and a coincident pair. */
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t device_width = ctx->row_width, n = 2001, crowd = 40;
+    for (uint32_t dims = 2; dims <= 3; dims++) {
+        ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
+        const float radius = ngt_radius(probe);
+        ngrid_sim_destroy(probe);
+        const size_t values = (size_t)n * dims;
+        float *pos = ngt_alloc(sizeof(float) * values), *vel = ngt_alloc(sizeof(float) * values);
+        ngt_dense_positions(n, dims, radius, 4.0, 29 + dims, pos);
+        uint64_t rng = 9;
+        for (size_t i = 0; i < values; i++)
+            vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
+        for (uint32_t i = 0; i < crowd; i++)
+            for (uint32_t k = 0; k < dims; k++)
+                pos[i * dims + k] = 0.1f + ngt_uniform(&rng, 0.0f, radius);
+        for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
+            pos[2 * dims + k] = pos[dims + k];
+        float *lane_pos = ngt_alloc(sizeof(float) * values),
+              *lane_vel = ngt_alloc(sizeof(float) * values),
+              *record_pos = ngt_alloc(sizeof(float) * values),
+              *record_vel = ngt_alloc(sizeof(float) * values);
+        uint32_t *lane_counts = ngt_alloc(sizeof(uint32_t) * n),
+                 *record_counts = ngt_alloc(sizeof(uint32_t) * n);
+        for (uint32_t width = 4; width <= 8; width += 4) {
+            ngridi_context_set_row_width(ctx, width);
+            for (int specialize = 0; specialize <= 1; specialize++) {
+                if (!specialize && width != device_width) continue; /* generic: one width */
+                for (int steps = 1; steps <= 12; steps += 11) {
+                    run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_ROWS, steps, pos,
+                                     vel, lane_pos, lane_vel, lane_counts);
+                    run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_CELLS, steps, pos,
+                                     vel, record_pos, record_vel, record_counts);
+                    if (memcmp(lane_pos, record_pos, sizeof(float) * values) != 0 ||
+                        memcmp(lane_vel, record_vel, sizeof(float) * values) != 0 ||
+                        memcmp(lane_counts, record_counts, sizeof(uint32_t) * n) != 0)
+                        fail_msg("dims %u, %u lanes, specialize=%d, %d steps: the lane and "
+                                 "per-record collides differ",
+                                 (unsigned)dims, (unsigned)width, specialize, steps);
+                    uint32_t most = 0;
+                    for (uint32_t i = 0; i < n; i++)
+                        most = lane_counts[i] > most ? lane_counts[i] : most;
+                    /* After one step the crowd still touches itself. */
+                    if (steps == 1) assert_true(most >= crowd - 1);
+                }
+            }
+        }
+        ngridi_context_set_row_width(ctx, device_width);
+        free(pos);
+        free(vel);
+        free(lane_pos);
+        free(lane_vel);
+        free(record_pos);
+        free(record_vel);
+        free(lane_counts);
+        free(record_counts);
+    }
+}
+
 static void test_counts_even_paper(void **state) {
     /* Under the default physics the symmetric window keeps the sum even. */
     ngrid_context *ctx = ngt_ctx(state);
@@ -445,6 +528,7 @@ int main(void) {
         cmocka_unit_test(test_gather_global_sort),
         cmocka_unit_test(test_gather_full_window),
         cmocka_unit_test(test_gather_paths_agree),
+        cmocka_unit_test(test_collide_paths_agree),
         cmocka_unit_test(test_counts_even_paper),
     };
     return cmocka_run_group_tests_name("ngrid", tests, ngt_group_setup, ngt_group_teardown);

@@ -13,7 +13,7 @@
 #define DEFAULT_WARMUP 5
 #define DEFAULT_PARETO_PARTICLES 65536u
 #define DEFAULT_STRESS_PARTICLES 4096u
-#define DEFAULT_LONG_STEPS 20000
+#define DEFAULT_LONG_STEPS 100000
 #define DEFAULT_SWEEP_STEPS 2000
 #define DEFAULT_SAMPLE_EVERY 50
 #define DEFAULT_ROOFLINE_STEPS 10
@@ -527,7 +527,7 @@ void bench_print_help(void) {
            "                      dam_incremental always runs ng\n"
            "  --radius R, --sort S, --passes K   the neighborhood grid's, as for sweep\n"
            "                      (dam_incremental's incremental sort uses --passes)\n"
-           "  --long-steps N      long_run steps (default %d; the stability issue asks 100000)\n"
+           "  --long-steps N      long_run steps (default %d, as the stability issue asks)\n"
            "  --sweep-steps N     steps per dt_sweep trial (default %d)\n"
            "  --sample-every N    steps between samples of the metrics (default %d; the issue\n"
            "                      asks energy every 500: sampling more often is stricter)\n"
