@@ -51,6 +51,14 @@ typedef float row_unaligned __attribute__((ext_vector_type(NG_ROW_WIDTH), aligne
 #define ROW_ANY(mask) any(mask)
 #endif
 
+/* Specialized small windows unroll their rows (the self offset and the lane
+ * masks resolve at compile time); larger ones would only grow the code. */
+#if defined(NG_RADIUS) && NG_RADIUS <= 3
+#define ROW_UNROLL _Pragma("unroll")
+#else
+#define ROW_UNROLL
+#endif
+
 /* The largest window radius the kernel sees (NGRIDI_ROW_MAX_RADIUS when
  * generic). */
 #ifdef NG_RADIUS
@@ -192,23 +200,17 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     ROWI touching = (ROWI)(0);
     /* Which lanes have a cell dx along their row: it depends on dx only. */
     ROWI column_ok[2 * ROW_RADIUS_CAP + 1];
-#ifdef NG_RADIUS
-#pragma unroll
-#endif
+    ROW_UNROLL
     for (int dx = -r; dx <= r; dx++)
         column_ok[dx + r] = own && lane_x + dx >= 0 && lane_x + dx < (int)lx;
 
     for (int dz = -zr; dz <= zr; dz++) {
         if (z + dz < 0 || z + dz >= (int)lz) continue;
-#ifdef NG_RADIUS
-#pragma unroll
-#endif
+        ROW_UNROLL
         for (int dy = -r; dy <= r; dy++) {
             if (y + dy < 0 || y + dy >= (int)ly) continue;
             int row_shift = (int)lx * (dy + (int)ly * dz);
-#ifdef NG_RADIUS
-#pragma unroll
-#endif
+            ROW_UNROLL
             for (int dx = -r; dx <= r; dx++) {
                 if (dx == 0 && dy == 0 && dz == 0) continue;
                 int j = first + row_shift + dx;

@@ -195,5 +195,5 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     NGRIDI_CL(ctx, err);
     cl_uint width = ctx->row_width;
     size_t items = lanes ? ((size_t)records + width - 1) / width : records;
-    return ngridi_enqueue(sim, c, items, 0, NGRID_PHASE_GATHER);
+    return ngridi_enqueue(sim, c, items, lanes ? NGRIDI_LANE_GROUP : 0, NGRID_PHASE_GATHER);
 }

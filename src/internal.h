@@ -290,6 +290,13 @@ enum {
  * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8. */
 #define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 8 + 1)
 
+/* Work-group size of the vector-lane kernels (ngrid_gather_rows,
+ * ngrid_hash_collide_lanes). PoCL keeps each work-item's private temporaries
+ * for a whole group (up to 4096 work-items by default) on one thread's
+ * stack: an unrolled r = 4 window overflowed it. 64 bounds that, at no
+ * measured cost. */
+#define NGRIDI_LANE_GROUP 64
+
 /* Which kernel runs the neighborhood grid's gather, and the uniform grid's
  * collide (spheres: ngrid_hash_collide_lanes for ROWS, else ngrid_hash_collide). */
 enum {

@@ -278,5 +278,6 @@ int ngridi_ng_gather(ngrid_sim *sim) {
                      : NGRID_OK;
     cl_uint width = ctx->row_width;
     size_t items = rows ? (size_t)(lx + width - 1) / width * ly * lz : cells;
-    return status == NGRID_OK ? ngridi_enqueue(sim, g, items, 0, NGRID_PHASE_GATHER) : status;
+    size_t group = rows ? NGRIDI_LANE_GROUP : 0;
+    return status == NGRID_OK ? ngridi_enqueue(sim, g, items, group, NGRID_PHASE_GATHER) : status;
 }

@@ -514,6 +514,26 @@ static void test_counts_even_paper(void **state) {
     }
 }
 
+static void test_wide_window_large_lattice(void **state) {
+    /* A wide window over a lattice of many row work-items: each work-item's
+     * private state times the work-group size once overflowed PoCL's thread
+     * stack (r = 4 unrolled at 65,536 particles). The window is symmetric, so the
+     * contact sum stays even. */
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 65536;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    uint32_t *counts = ngt_alloc(sizeof(uint32_t) * n);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 5));
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+    NGT_OK(ctx, ngrid_sim_step(sim, 2));
+    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+    uint64_t sum = ngt_sum_counts(counts, n);
+    if (sum == 0 || sum % 2 != 0)
+        fail_msg("r=5, 65,536: contact sum %llu", (unsigned long long)sum);
+    free(counts);
+    ngrid_sim_destroy(sim);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lattice_shape),
@@ -530,6 +550,7 @@ int main(void) {
         cmocka_unit_test(test_gather_paths_agree),
         cmocka_unit_test(test_collide_paths_agree),
         cmocka_unit_test(test_counts_even_paper),
+        cmocka_unit_test(test_wide_window_large_lattice),
     };
     return cmocka_run_group_tests_name("ngrid", tests, ngt_group_setup, ngt_group_teardown);
 }
