@@ -286,22 +286,12 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
             }
         }
     }
-    float lanes_x[NG_ROW_WIDTH], lanes_y[NG_ROW_WIDTH], lanes_z[NG_ROW_WIDTH];
-    float lanes_deepest[NG_ROW_WIDTH];
-    uint lanes_id[NG_ROW_WIDTH];
-    int lanes_touching[NG_ROW_WIDTH];
-    ROW_STORE(sum_x, 0, lanes_x);
-    ROW_STORE(sum_y, 0, lanes_y);
-    ROW_STORE(sum_z, 0, lanes_z);
-    ROW_STORE(deepest, 0, lanes_deepest);
-    ROW_STORE(id, 0, lanes_id);
-    ROW_STORE(touching, 0, lanes_touching);
     uint lanes = min((uint)NG_ROW_WIDTH, records - base);
-    for (uint l = 0; l < lanes; l++) {
-        impulse[base + l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
+    lanes_store(sum_x, sum_y, sum_z, id, touching, impulse + base, counts, lanes, P.particle_count);
+    float lanes_deepest[NG_ROW_WIDTH];
+    ROW_STORE(deepest, 0, lanes_deepest);
+    for (uint l = 0; l < lanes; l++)
         overlap[base + l] = lanes_deepest[l];
-        if (lanes_id[l] < P.particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
-    }
 }
 
 /* All pairs, tiled through local memory: the O(n^2) reference. */

@@ -163,6 +163,25 @@ inline ROWI lanes_push(ROWF rx, ROWF ry, ROWF rz, ROWF d2, ROWI near, ROWF ux, R
     return hit;
 }
 
+/* Writes the first `lanes` lanes' sums to impulse[0 .. lanes) and their
+ * contact counts by id (sentinel ids have none). */
+inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touching,
+                        __global float4 *impulse, __global uint *counts, uint lanes,
+                        uint particle_count) {
+    float lanes_x[NG_ROW_WIDTH], lanes_y[NG_ROW_WIDTH], lanes_z[NG_ROW_WIDTH];
+    uint lanes_id[NG_ROW_WIDTH];
+    int lanes_touching[NG_ROW_WIDTH];
+    ROW_STORE(sum_x, 0, lanes_x);
+    ROW_STORE(sum_y, 0, lanes_y);
+    ROW_STORE(sum_z, 0, lanes_z);
+    ROW_STORE(id, 0, lanes_id);
+    ROW_STORE(touching, 0, lanes_touching);
+    for (uint l = 0; l < lanes; l++) {
+        impulse[l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
+        if (lanes_id[l] < particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
+    }
+}
+
 __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
                                 __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
                                 ngrid_physics P) {
@@ -230,17 +249,6 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
         }
     }
 
-    float lanes_x[NG_ROW_WIDTH], lanes_y[NG_ROW_WIDTH], lanes_z[NG_ROW_WIDTH];
-    uint lanes_id[NG_ROW_WIDTH];
-    int lanes_touching[NG_ROW_WIDTH];
-    ROW_STORE(sum_x, 0, lanes_x);
-    ROW_STORE(sum_y, 0, lanes_y);
-    ROW_STORE(sum_z, 0, lanes_z);
-    ROW_STORE(id, 0, lanes_id);
-    ROW_STORE(touching, 0, lanes_touching);
-    int lanes = min(NG_ROW_WIDTH, (int)lx - x0);
-    for (int l = 0; l < lanes; l++) {
-        impulse[first + l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
-        if (lanes_id[l] < P.particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
-    }
+    lanes_store(sum_x, sum_y, sum_z, id, touching, impulse + first, counts,
+                (uint)min(NG_ROW_WIDTH, (int)lx - x0), P.particle_count);
 }

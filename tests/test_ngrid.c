@@ -342,17 +342,27 @@ static void test_gather_full_window(void **state) {
     check_full_window(ctx, 60, 2);
 }
 
+/* A simulation of `method` with its contact kernel forced to `path`, from
+ * (pos, vel); generic builds get an attraction term too, so every term runs. */
+static ngrid_sim *path_sim(ngrid_context *ctx, uint32_t n, uint32_t dims, int method, uint32_t r,
+                           int specialize, int path, const float *pos, const float *vel) {
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    ngridi_sim_set_gather_path(sim, path);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_METHOD, method));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, r));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    return sim;
+}
+
 /* Runs 12 steps from (pos, vel) through one gather kernel and returns the
  * raw lattice and contact counts it ends with. */
 static void run_gather_path(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t r,
                             int specialize, int path, const float *pos, const float *vel,
                             float *lattice, uint32_t *counts) {
-    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    ngridi_sim_set_gather_path(sim, path);
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, r));
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
-    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    ngrid_sim *sim =
+        path_sim(ctx, n, dims, NGRID_METHOD_NEIGHBORHOOD_GRID, r, specialize, path, pos, vel);
     NGT_OK(ctx, ngrid_sim_step(sim, 12));
     NGT_OK(ctx, ngridi_sim_read_lattice(sim, lattice, NULL, sim->cells));
     NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
@@ -416,12 +426,8 @@ static void test_gather_paths_agree(void **state) {
 static void run_collide_path(ngrid_context *ctx, uint32_t n, uint32_t dims, int specialize,
                              int path, int steps, const float *pos, const float *vel,
                              float *pos_out, float *vel_out, uint32_t *counts) {
-    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    ngridi_sim_set_gather_path(sim, path);
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID));
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
-    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    ngrid_sim *sim =
+        path_sim(ctx, n, dims, NGRID_METHOD_UNIFORM_GRID, 2, specialize, path, pos, vel);
     NGT_OK(ctx, ngrid_sim_step(sim, steps));
     NGT_OK(ctx, ngrid_sim_read_state(sim, pos_out, vel_out, n));
     NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
