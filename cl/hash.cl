@@ -231,15 +231,19 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
     for (int dz = -zr; dz <= zr; dz++) {
         for (int dy = -1; dy <= 1; dy++) {
             /* Each lane's range of sorted records in its row of three cells
-             * (empty off the grid), as the scalar kernel's clamped loops. */
+             * (empty off the grid, and for sentinels and lanes past the
+             * end), as the scalar kernel's clamped loops. */
             uint first[NG_ROW_WIDTH], len[NG_ROW_WIDTH];
+            int lane_active[NG_ROW_WIDTH];
+            ROW_STORE(active, 0, lane_active);
             uint most = 0;
 #pragma unroll
             for (int l = 0; l < NG_ROW_WIDTH; l++) {
                 int y = cell[l].y + dy, z = cell[l].z + dz;
                 first[l] = 0;
                 len[l] = 0;
-                if (y >= 0 && y < (int)G.size[1] && z >= 0 && z < (int)G.size[2]) {
+                if (lane_active[l] && y >= 0 && y < (int)G.size[1] && z >= 0 &&
+                    z < (int)G.size[2]) {
                     int x0 = max(cell[l].x - 1, 0), x1 = min(cell[l].x + 1, (int)G.size[0] - 1);
                     uint row = grid_index((int4)(0, y, z, 0), G);
                     first[l] = cell_first[row + (uint)x0];

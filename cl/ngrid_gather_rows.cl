@@ -32,23 +32,36 @@
 #define ROW_LANES (ROWI)(0, 1, 2, 3)
 #endif
 
-/* PoCL builds vloadn from a float pointer out of 8-byte loads and shuffles,
- * and any() out of a chain of branches; where clang compiles the kernels, a
- * vector type with the alignment of its element gives one unaligned load,
- * and the or-reduction one mask test. */
-#if defined(__clang__)
+/* PoCL builds vloadn from a float pointer out of 8-byte loads and shuffles:
+ * there (NG_POCL, from the host) a vector type with the alignment of its
+ * element gives one unaligned load. */
+#if defined(NG_POCL) && defined(__clang__)
 typedef float row_unaligned __attribute__((ext_vector_type(NG_ROW_WIDTH), aligned(4)));
 #define ROW_LOAD(p) (*(__global const row_unaligned *)(p))
 #else
 #define ROW_LOAD(p) ROW_VLOAD(0, p)
 #endif
-#if defined(__has_builtin)
+
+/* Whether any lane of a mask is set. PoCL builds any() out of a chain of
+ * branches; there the or-reduction builtin is one mask test (the or of the
+ * halves below costs two more instructions, 10% of the r=2 gather).
+ * Elsewhere plain OpenCL C: SPIR-V translators may reject the builtin. */
+#if defined(NG_POCL) && defined(__has_builtin)
 #if __has_builtin(__builtin_reduce_or)
-#define ROW_ANY(mask) (__builtin_reduce_or(mask) < 0)
+#define ROW_ANY(mask) (__builtin_reduce_or(mask) != 0)
 #endif
 #endif
 #ifndef ROW_ANY
-#define ROW_ANY(mask) any(mask)
+inline int row_any(ROWI mask) {
+#if NG_ROW_WIDTH == 8
+    int4 four = mask.lo | mask.hi;
+#else
+    int4 four = mask;
+#endif
+    int2 two = four.lo | four.hi;
+    return (two.x | two.y) != 0; /* lanes are 0 or -1 */
+}
+#define ROW_ANY(mask) row_any(mask)
 #endif
 
 /* Specialized small windows unroll their rows (the self offset and the lane

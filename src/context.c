@@ -217,6 +217,16 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     cl_device_type type = 0;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_TYPE, sizeof type, &type, NULL));
     ctx->is_cpu = (type & CL_DEVICE_TYPE_CPU) != 0;
+    /* PoCL gets kernel code written around its code generation (NG_POCL). */
+    char platform_name[256] = "";
+    clGetPlatformInfo(platform, CL_PLATFORM_NAME, sizeof platform_name, platform_name, NULL);
+    platform_name[sizeof platform_name - 1] = '\0';
+    ctx->is_pocl = strstr(platform_name, "Portable Computing Language") != NULL;
+    /* Correctly rounded sqrt and division where the device has them: the
+     * vector and scalar kernels, and the CPU reference, then round alike. */
+    cl_device_fp_config fp = 0;
+    clGetDeviceInfo(device, CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, NULL);
+    ctx->correct_div_sqrt = (fp & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
     /* The row gather's lanes: 8 where the device's float vectors hold 8 or
      * more, else 4. On AVX-512, 16 lanes measured no faster than 8
      * (data/bench/NOTES.md). */

@@ -163,7 +163,7 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
 /* A vector lane per record pays where the scalar walk's branch per
  * candidate is the cost (PoCL on CPUs); spheres only. The test hook can
  * force either walk. */
-static int use_lane_walk(const ngrid_sim *sim) {
+int ngridi_hash_uses_lanes(const ngrid_sim *sim) {
     int path = sim->gather_path;
     if (path == NGRIDI_GATHER_PATH_AUTO)
         path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
@@ -180,7 +180,7 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells;
-    int lanes = use_lane_walk(sim);
+    int lanes = ngridi_hash_uses_lanes(sim);
     cl_kernel c = lanes ? k->hash_collide_lanes : k->hash_collide;
     cl_int err = CL_SUCCESS;
     err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
@@ -195,5 +195,5 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     NGRIDI_CL(ctx, err);
     cl_uint width = ctx->row_width;
     size_t items = lanes ? ((size_t)records + width - 1) / width : records;
-    return ngridi_enqueue(sim, c, items, lanes ? NGRIDI_LANE_GROUP : 0, NGRID_PHASE_GATHER);
+    return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }

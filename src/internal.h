@@ -108,7 +108,9 @@ struct ngrid_context {
     cl_ulong device_global_mem_bytes;
     cl_ulong max_alloc_bytes;
     int is_cpu;
-    uint32_t row_width; /* lanes of the row gather: 4 or 8 (NG_ROW_WIDTH) */
+    int is_pocl;          /* PoCL: the kernels' NG_POCL code paths */
+    int correct_div_sqrt; /* builds with -cl-fp32-correctly-rounded-divide-sqrt */
+    uint32_t row_width;   /* lanes of the row gather: 4 or 8 (NG_ROW_WIDTH) */
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
@@ -293,9 +295,11 @@ enum {
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
  * ngrid_hash_collide_lanes). PoCL keeps each work-item's private temporaries
  * for a whole group (up to 4096 work-items by default) on one thread's
- * stack: an unrolled r = 4 window overflowed it. 64 bounds that, at no
- * measured cost. */
+ * stack: an unrolled r = 4 window overflowed it (window rows now unroll up
+ * to r = 3 only). 64 bounds that, at no measured cost. */
 #define NGRIDI_LANE_GROUP 64
+/* NGRIDI_LANE_GROUP, or less where the kernel allows less. */
+size_t ngridi_lane_group(ngrid_context *ctx, cl_kernel kernel);
 
 /* Which kernel runs the neighborhood grid's gather, and the uniform grid's
  * collide (spheres: ngrid_hash_collide_lanes for ROWS, else ngrid_hash_collide). */
@@ -315,6 +319,8 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
+/* Whether the uniform grid's collide runs ngrid_hash_collide_lanes. */
+int ngridi_hash_uses_lanes(const ngrid_sim *sim);
 /* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
  * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);

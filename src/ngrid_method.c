@@ -29,6 +29,8 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
     snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d", sim->dims,
              sim->ctx->row_width, NGRIDI_ROW_PAD);
+    if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
+    if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
     /* Features from the values the kernels will see: floats, so that a
      * double that rounds to 0 does not switch a term on. */
@@ -60,6 +62,11 @@ static size_t kernel_work_group_limit(ngrid_context *ctx, cl_kernel kernel) {
         limit == 0)
         limit = 1;
     return limit;
+}
+
+size_t ngridi_lane_group(ngrid_context *ctx, cl_kernel kernel) {
+    size_t limit = kernel_work_group_limit(ctx, kernel);
+    return limit < NGRIDI_LANE_GROUP ? limit : NGRIDI_LANE_GROUP;
 }
 
 /* Local memory per line cell: a 64-bit key, a 32-bit slot, the record. */
@@ -278,6 +285,6 @@ int ngridi_ng_gather(ngrid_sim *sim) {
                      : NGRID_OK;
     cl_uint width = ctx->row_width;
     size_t items = rows ? (size_t)(lx + width - 1) / width * ly * lz : cells;
-    size_t group = rows ? NGRIDI_LANE_GROUP : 0;
+    size_t group = rows ? ngridi_lane_group(ctx, g) : 0;
     return status == NGRID_OK ? ngridi_enqueue(sim, g, items, group, NGRID_PHASE_GATHER) : status;
 }

@@ -421,80 +421,106 @@ static void test_gather_paths_agree(void **state) {
     }
 }
 
-/* Runs `steps` uniform-grid steps from (pos, vel) with one collide kernel
- * and returns the state and contact counts it ends with. */
+/* What `steps` uniform-grid steps from (pos, vel) end with, through one
+ * collide kernel. */
+typedef struct collide_run {
+    float *pos, *vel;
+    uint32_t *counts;
+    double deepest; /* NGRID_METRIC_MAX_PENETRATION: the per-record overlaps */
+} collide_run;
+
 static void run_collide_path(ngrid_context *ctx, uint32_t n, uint32_t dims, int specialize,
                              int path, int steps, const float *pos, const float *vel,
-                             float *pos_out, float *vel_out, uint32_t *counts) {
+                             collide_run *out) {
     ngrid_sim *sim =
         path_sim(ctx, n, dims, NGRID_METHOD_UNIFORM_GRID, 2, specialize, path, pos, vel);
+    assert_int_equal(ngridi_hash_uses_lanes(sim), path == NGRIDI_GATHER_PATH_ROWS);
     NGT_OK(ctx, ngrid_sim_step(sim, steps));
-    NGT_OK(ctx, ngrid_sim_read_state(sim, pos_out, vel_out, n));
-    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, out->pos, out->vel, n));
+    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, out->counts, n));
+    NGT_OK(ctx, ngrid_sim_measure(sim, NGRID_METRIC_MAX_PENETRATION, &out->deepest));
     ngrid_sim_destroy(sim);
+}
+
+static collide_run collide_run_alloc(uint32_t n, uint32_t dims) {
+    collide_run r = {ngt_alloc(sizeof(float) * n * dims), ngt_alloc(sizeof(float) * n * dims),
+                     ngt_alloc(sizeof(uint32_t) * n), 0.0};
+    return r;
+}
+
+static void collide_run_free(collide_run *r) {
+    free(r->pos);
+    free(r->vel);
+    free(r->counts);
+}
+
+/* n particles, the first `crowd` within R of one point, particles 1 and 2
+ * coincident: both collide kernels, 1 and 12 steps, 4 and 8 lanes,
+ * specialized (and generic at the device's width). */
+static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t crowd) {
+    const uint32_t device_width = ctx->row_width;
+    ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
+    const float radius = ngt_radius(probe);
+    ngrid_sim_destroy(probe);
+    const size_t values = (size_t)n * dims;
+    float *pos = ngt_alloc(sizeof(float) * values), *vel = ngt_alloc(sizeof(float) * values);
+    ngt_dense_positions(n, dims, radius, 4.0, 29 + dims, pos);
+    uint64_t rng = 9;
+    for (size_t i = 0; i < values; i++)
+        vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
+    for (uint32_t i = 0; i < crowd; i++)
+        for (uint32_t k = 0; k < dims; k++)
+            pos[i * dims + k] = 0.1f + ngt_uniform(&rng, 0.0f, radius);
+    for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
+        pos[2 * dims + k] = pos[dims + k];
+    collide_run lanes = collide_run_alloc(n, dims), records = collide_run_alloc(n, dims);
+    for (uint32_t width = 4; width <= 8; width += 4) {
+        ngridi_context_set_row_width(ctx, width);
+        for (int specialize = 0; specialize <= 1; specialize++) {
+            if (!specialize && width != device_width) continue; /* generic: one width */
+            for (int steps = 1; steps <= 12; steps += 11) {
+                run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_ROWS, steps, pos, vel,
+                                 &lanes);
+                run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_CELLS, steps, pos,
+                                 vel, &records);
+                if (memcmp(lanes.pos, records.pos, sizeof(float) * values) != 0 ||
+                    memcmp(lanes.vel, records.vel, sizeof(float) * values) != 0 ||
+                    memcmp(lanes.counts, records.counts, sizeof(uint32_t) * n) != 0 ||
+                    lanes.deepest != records.deepest)
+                    fail_msg("n=%u dims %u, %u lanes, specialize=%d, %d steps: the lane and "
+                             "per-record collides differ",
+                             (unsigned)n, (unsigned)dims, (unsigned)width, specialize, steps);
+                uint32_t most = 0;
+                for (uint32_t i = 0; i < n; i++)
+                    most = lanes.counts[i] > most ? lanes.counts[i] : most;
+                /* After one step the crowd still touches itself (and, among
+                 * the others, still overlaps: the deepest overlap compared
+                 * above is not 0). */
+                if (steps == 1 && (most < crowd - 1 || (n > crowd && !(lanes.deepest > 0.0))))
+                    fail_msg("n=%u dims %u: most contacts %u, deepest overlap %g R", (unsigned)n,
+                             (unsigned)dims, (unsigned)most, lanes.deepest);
+            }
+        }
+    }
+    ngridi_context_set_row_width(ctx, device_width);
+    collide_run_free(&lanes);
+    collide_run_free(&records);
+    free(pos);
+    free(vel);
 }
 
 static void test_collide_paths_agree(void **state) {
     /* The uniform grid's lane collide (a vector lane per record, CPUs) visits
      * each particle's candidates in the per-record kernel's order with the
-     * same arithmetic: the same bits, with 4 and 8 lanes, specialized or not,
-     * with ranges longer than a vector (a crowd of 40 within R of a point)
-     * and a coincident pair. */
+     * same arithmetic: the same bits and the same deepest overlap, with
+     * ranges longer than a vector (a crowd of 40 within R of a point), a
+     * coincident pair, and lattices of fewer records than lanes (n = 3, 5:
+     * lanes past the end and sentinels). */
     ngrid_context *ctx = ngt_ctx(state);
-    const uint32_t device_width = ctx->row_width, n = 2001, crowd = 40;
     for (uint32_t dims = 2; dims <= 3; dims++) {
-        ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
-        const float radius = ngt_radius(probe);
-        ngrid_sim_destroy(probe);
-        const size_t values = (size_t)n * dims;
-        float *pos = ngt_alloc(sizeof(float) * values), *vel = ngt_alloc(sizeof(float) * values);
-        ngt_dense_positions(n, dims, radius, 4.0, 29 + dims, pos);
-        uint64_t rng = 9;
-        for (size_t i = 0; i < values; i++)
-            vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
-        for (uint32_t i = 0; i < crowd; i++)
-            for (uint32_t k = 0; k < dims; k++)
-                pos[i * dims + k] = 0.1f + ngt_uniform(&rng, 0.0f, radius);
-        for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
-            pos[2 * dims + k] = pos[dims + k];
-        float *lane_pos = ngt_alloc(sizeof(float) * values),
-              *lane_vel = ngt_alloc(sizeof(float) * values),
-              *record_pos = ngt_alloc(sizeof(float) * values),
-              *record_vel = ngt_alloc(sizeof(float) * values);
-        uint32_t *lane_counts = ngt_alloc(sizeof(uint32_t) * n),
-                 *record_counts = ngt_alloc(sizeof(uint32_t) * n);
-        for (uint32_t width = 4; width <= 8; width += 4) {
-            ngridi_context_set_row_width(ctx, width);
-            for (int specialize = 0; specialize <= 1; specialize++) {
-                if (!specialize && width != device_width) continue; /* generic: one width */
-                for (int steps = 1; steps <= 12; steps += 11) {
-                    run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_ROWS, steps, pos,
-                                     vel, lane_pos, lane_vel, lane_counts);
-                    run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_CELLS, steps, pos,
-                                     vel, record_pos, record_vel, record_counts);
-                    if (memcmp(lane_pos, record_pos, sizeof(float) * values) != 0 ||
-                        memcmp(lane_vel, record_vel, sizeof(float) * values) != 0 ||
-                        memcmp(lane_counts, record_counts, sizeof(uint32_t) * n) != 0)
-                        fail_msg("dims %u, %u lanes, specialize=%d, %d steps: the lane and "
-                                 "per-record collides differ",
-                                 (unsigned)dims, (unsigned)width, specialize, steps);
-                    uint32_t most = 0;
-                    for (uint32_t i = 0; i < n; i++)
-                        most = lane_counts[i] > most ? lane_counts[i] : most;
-                    /* After one step the crowd still touches itself. */
-                    if (steps == 1) assert_true(most >= crowd - 1);
-                }
-            }
-        }
-        ngridi_context_set_row_width(ctx, device_width);
-        free(pos);
-        free(vel);
-        free(lane_pos);
-        free(lane_vel);
-        free(record_pos);
-        free(record_vel);
-        free(lane_counts);
-        free(record_counts);
+        check_collide_paths(ctx, 2001, dims, 40);
+        check_collide_paths(ctx, 5, dims, 5);
+        check_collide_paths(ctx, 3, dims, 3);
     }
 }
 
@@ -521,23 +547,26 @@ static void test_counts_even_paper(void **state) {
 }
 
 static void test_wide_window_large_lattice(void **state) {
-    /* A wide window over a lattice of many row work-items: each work-item's
-     * private state times the work-group size once overflowed PoCL's thread
-     * stack (r = 4 unrolled at 65,536 particles). The window is symmetric, so the
-     * contact sum stays even. */
+    /* Wide windows over a lattice of many row work-items: the largest
+     * unrolled radius (3) and the first ones that are not. Unrolling r = 4
+     * once crashed here: its unrolled copies kept private temporaries for
+     * each of PoCL's default 4096 work-items of a group on one thread's
+     * stack. The window is symmetric, so the contact sum stays even. */
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 65536;
-    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
     uint32_t *counts = ngt_alloc(sizeof(uint32_t) * n);
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 5));
-    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
-    NGT_OK(ctx, ngrid_sim_step(sim, 2));
-    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
-    uint64_t sum = ngt_sum_counts(counts, n);
-    if (sum == 0 || sum % 2 != 0)
-        fail_msg("r=5, 65,536: contact sum %llu", (unsigned long long)sum);
+    for (uint32_t r = 3; r <= 5; r++) {
+        ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+        NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, r));
+        NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+        NGT_OK(ctx, ngrid_sim_step(sim, 2));
+        NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+        uint64_t sum = ngt_sum_counts(counts, n);
+        if (sum == 0 || sum % 2 != 0)
+            fail_msg("r=%u, 65,536: contact sum %llu", (unsigned)r, (unsigned long long)sum);
+        ngrid_sim_destroy(sim);
+    }
     free(counts);
-    ngrid_sim_destroy(sim);
 }
 
 int main(void) {
