@@ -216,10 +216,11 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
     ROWU lane_i = LANES_U(self);
     ROWU id = ROW_AS_UINT(LANES_OF(own_p, w));
     ROWI active = (ROW_LANES + (int)base) < (int)records && id < P.particle_count;
+    int lane_active[NG_ROW_WIDTH];
+    ROW_STORE(active, 0, lane_active);
     ROWF p_x = LANES_OF(own_p, x), p_y = LANES_OF(own_p, y), p_z = LANES_OF(own_p, z);
     ROWF v_x = LANES_OF(own_v, x), v_y = LANES_OF(own_v, y), v_z = LANES_OF(own_v, z);
-    const float collide_dist = 2.0f * P.radius;
-    const float guard = collide_dist * collide_dist * 1.0001f;
+    const float collide_dist = 2.0f * P.radius, guard = touch_guard(collide_dist, P);
     ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
     ROWF deepest = (ROWF)(0.0f);
     ROWI touching = (ROWI)(0);
@@ -234,8 +235,6 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
              * (empty off the grid, and for sentinels and lanes past the
              * end), as the scalar kernel's clamped loops. */
             uint first[NG_ROW_WIDTH], len[NG_ROW_WIDTH];
-            int lane_active[NG_ROW_WIDTH];
-            ROW_STORE(active, 0, lane_active);
             uint most = 0;
 #pragma unroll
             for (int l = 0; l < NG_ROW_WIDTH; l++) {

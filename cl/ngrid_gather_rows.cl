@@ -72,12 +72,11 @@ inline int row_any(ROWI mask) {
 #define ROW_UNROLL
 #endif
 
-/* The largest window radius the kernel sees (NGRIDI_ROW_MAX_RADIUS when
- * generic). */
+/* The largest window radius the kernel sees (the host's cap when generic). */
 #ifdef NG_RADIUS
 #define ROW_RADIUS_CAP NG_RADIUS
 #else
-#define ROW_RADIUS_CAP (NG_ROW_PAD - 8 + 1)
+#define ROW_RADIUS_CAP NG_ROW_MAX_RADIUS
 #endif
 
 /* The vector (x, y, z)[j .. j + lanes) - (ox, oy, oz): dims_mask(q - p) of
@@ -226,8 +225,7 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     ROWF p_z = (ROWF)(0.0f), v_z = (ROWF)(0.0f); /* unused: row_difference gives z = 0 */
     const int zr = 0, r = WINDOW_RADIUS;
 #endif
-    const float collide_dist = 2.0f * P.radius;
-    const float guard = collide_dist * collide_dist * 1.0001f;
+    const float collide_dist = 2.0f * P.radius, guard = touch_guard(collide_dist, P);
     ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
     ROWI touching = (ROWI)(0);
     /* Which lanes have a cell dx along their row: it depends on dx only. */

@@ -217,11 +217,10 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     cl_device_type type = 0;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_TYPE, sizeof type, &type, NULL));
     ctx->is_cpu = (type & CL_DEVICE_TYPE_CPU) != 0;
-    /* PoCL gets kernel code written around its code generation (NG_POCL). */
-    char platform_name[256] = "";
-    clGetPlatformInfo(platform, CL_PLATFORM_NAME, sizeof platform_name, platform_name, NULL);
-    platform_name[sizeof platform_name - 1] = '\0';
-    ctx->is_pocl = strstr(platform_name, "Portable Computing Language") != NULL;
+    /* PoCL gets kernel code written around its code generation (NG_POCL);
+     * device_name starts with the platform's name. */
+    static const char pocl[] = "Portable Computing Language";
+    ctx->is_pocl = strncmp(ctx->device_name, pocl, sizeof pocl - 1) == 0;
     /* Correctly rounded sqrt and division where the device has them: the
      * vector and scalar kernels, and the CPU reference, then round alike. */
     cl_device_fp_config fp = 0;

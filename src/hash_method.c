@@ -160,17 +160,6 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
     return ngridi_enqueue(sim, k->cell_ranges, (size_t)records + 1, 0, phase);
 }
 
-/* A vector lane per record pays where the scalar walk's branch per
- * candidate is the cost (PoCL on CPUs); spheres only. The test hook can
- * force either walk. */
-int ngridi_hash_uses_lanes(const ngrid_sim *sim) {
-    int path = sim->gather_path;
-    if (path == NGRIDI_GATHER_PATH_AUTO)
-        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
-    return path == NGRIDI_GATHER_PATH_ROWS &&
-           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE;
-}
-
 int ngridi_hash_collide(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     const ngridi_kernels *k = sim->kernels;
@@ -180,7 +169,7 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells;
-    int lanes = ngridi_hash_uses_lanes(sim);
+    int lanes = ngridi_uses_lane_kernels(sim);
     cl_kernel c = lanes ? k->hash_collide_lanes : k->hash_collide;
     cl_int err = CL_SUCCESS;
     err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);

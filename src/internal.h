@@ -289,7 +289,8 @@ enum {
 #define NGRIDI_SOA_ARRAYS 7
 #define NGRIDI_ROW_PAD 32
 /* The largest radius the row gather's padding allows: its loads reach
- * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8. */
+ * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8
+ * (passed to the kernels as NG_ROW_MAX_RADIUS). */
 #define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 8 + 1)
 
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
@@ -319,8 +320,9 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
-/* Whether the uniform grid's collide runs ngrid_hash_collide_lanes. */
-int ngridi_hash_uses_lanes(const ngrid_sim *sim);
+/* Whether the vector-lane kernels run (ngrid_gather_rows, within its radius
+ * cap, and ngrid_hash_collide_lanes): the gather path resolved, spheres. */
+int ngridi_uses_lane_kernels(const ngrid_sim *sim);
 /* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
  * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);

@@ -27,8 +27,8 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
 }
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
-    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d", sim->dims,
-             sim->ctx->row_width, NGRIDI_ROW_PAD);
+    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d",
+             sim->dims, sim->ctx->row_width, NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS);
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
@@ -238,15 +238,9 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
 /* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
 #define GATHER_ROW_PREFILTER_RADIUS 3
 
-/* The row gather vectorizes where the per-cell kernel cannot (PoCL on CPUs);
- * it has the sphere narrow phase only and padding for radii up to its cap. */
+/* The row gather also needs padding for the window: radii up to its cap. */
 static int use_row_gather(const ngrid_sim *sim, cl_int radius) {
-    int path = sim->gather_path;
-    if (path == NGRIDI_GATHER_PATH_AUTO)
-        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
-    return path == NGRIDI_GATHER_PATH_ROWS &&
-           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE &&
-           radius <= NGRIDI_ROW_MAX_RADIUS;
+    return ngridi_uses_lane_kernels(sim) && radius <= NGRIDI_ROW_MAX_RADIUS;
 }
 
 int ngridi_ng_gather(ngrid_sim *sim) {

@@ -369,6 +369,22 @@ static void run_gather_path(ngrid_context *ctx, uint32_t n, uint32_t dims, uint3
     ngrid_sim_destroy(sim);
 }
 
+/* The path tests' state: dense positions (seed pos_seed) and velocities
+ * uniform in +-0.01 (seed vel_seed), the first `crowd` particles then moved
+ * within R of one point (same generator), and particles 1 and 2 coincident. */
+static void path_state(uint32_t n, uint32_t dims, float radius, uint64_t pos_seed,
+                       uint64_t vel_seed, uint32_t crowd, float *pos, float *vel) {
+    ngt_dense_positions(n, dims, radius, 4.0, pos_seed, pos);
+    uint64_t rng = vel_seed;
+    for (size_t i = 0; i < (size_t)n * dims; i++)
+        vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
+    for (uint32_t i = 0; i < crowd; i++)
+        for (uint32_t k = 0; k < dims; k++)
+            pos[i * dims + k] = 0.1f + ngt_uniform(&rng, 0.0f, radius);
+    for (uint32_t k = 0; k < dims; k++)
+        pos[2 * dims + k] = pos[dims + k];
+}
+
 static void test_gather_paths_agree(void **state) {
     /* The row kernel (a vector lane per cell, CPUs) and the per-cell kernel
      * execute the same arithmetic in the same order: the same bits, on rows
@@ -385,12 +401,7 @@ static void test_gather_paths_agree(void **state) {
         ngrid_sim_destroy(probe);
         float *pos = ngt_alloc(sizeof(float) * n * dims),
               *vel = ngt_alloc(sizeof(float) * n * dims);
-        ngt_dense_positions(n, dims, radius, 4.0, 17 + dims, pos);
-        uint64_t rng = 5;
-        for (size_t i = 0; i < (size_t)n * dims; i++)
-            vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
-        for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
-            pos[2 * dims + k] = pos[dims + k];
+        path_state(n, dims, radius, 17 + dims, 5, 0, pos, vel);
         float *rows = ngt_alloc(sizeof(float) * 4 * cells),
               *per_cell = ngt_alloc(sizeof(float) * 4 * cells);
         uint32_t *rows_counts = ngt_alloc(sizeof(uint32_t) * n),
@@ -434,7 +445,7 @@ static void run_collide_path(ngrid_context *ctx, uint32_t n, uint32_t dims, int 
                              collide_run *out) {
     ngrid_sim *sim =
         path_sim(ctx, n, dims, NGRID_METHOD_UNIFORM_GRID, 2, specialize, path, pos, vel);
-    assert_int_equal(ngridi_hash_uses_lanes(sim), path == NGRIDI_GATHER_PATH_ROWS);
+    assert_int_equal(ngridi_uses_lane_kernels(sim), path == NGRIDI_GATHER_PATH_ROWS);
     NGT_OK(ctx, ngrid_sim_step(sim, steps));
     NGT_OK(ctx, ngrid_sim_read_state(sim, out->pos, out->vel, n));
     NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, out->counts, n));
@@ -464,15 +475,7 @@ static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, u
     ngrid_sim_destroy(probe);
     const size_t values = (size_t)n * dims;
     float *pos = ngt_alloc(sizeof(float) * values), *vel = ngt_alloc(sizeof(float) * values);
-    ngt_dense_positions(n, dims, radius, 4.0, 29 + dims, pos);
-    uint64_t rng = 9;
-    for (size_t i = 0; i < values; i++)
-        vel[i] = ngt_uniform(&rng, -0.01f, 0.01f);
-    for (uint32_t i = 0; i < crowd; i++)
-        for (uint32_t k = 0; k < dims; k++)
-            pos[i * dims + k] = 0.1f + ngt_uniform(&rng, 0.0f, radius);
-    for (uint32_t k = 0; k < dims; k++) /* particles 1 and 2 coincide */
-        pos[2 * dims + k] = pos[dims + k];
+    path_state(n, dims, radius, 29 + dims, 9, crowd, pos, vel);
     collide_run lanes = collide_run_alloc(n, dims), records = collide_run_alloc(n, dims);
     for (uint32_t width = 4; width <= 8; width += 4) {
         ngridi_context_set_row_width(ctx, width);
