@@ -176,6 +176,7 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
             }
         }
     }
+    sum.w = (float)touching;
     impulse[i] = sum;
     counts[id] = touching;
     overlap[i] = deepest;
@@ -327,6 +328,7 @@ __kernel void ngrid_brute_collide(__global const float4 *pos, __global const flo
         }
         barrier(CLK_LOCAL_MEM_FENCE);
     }
+    sum.w = (float)touching;
     impulse[i] = active ? sum : (float4)(0.0f);
     overlap[i] = deepest;
     if (active) counts[id] = touching;

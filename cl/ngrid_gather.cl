@@ -147,6 +147,7 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
                 }
             }
     }
+    sum.w = (float)touching;
     impulse[c] = sum;
     counts[id] = touching;
 }

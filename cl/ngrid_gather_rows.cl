@@ -175,8 +175,8 @@ inline ROWI lanes_push(ROWF rx, ROWF ry, ROWF rz, ROWF d2, ROWI near, ROWF ux, R
     return hit;
 }
 
-/* Writes the first `lanes` lanes' sums to impulse[0 .. lanes) and their
- * contact counts by id (sentinel ids have none). */
+/* Writes the first `lanes` lanes' sums to impulse[0 .. lanes) (w: how many
+ * contacts) and their contact counts by id (sentinel ids have none). */
 inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touching,
                         __global float4 *impulse, __global uint *counts, uint lanes,
                         uint particle_count) {
@@ -189,7 +189,7 @@ inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touchi
     ROW_STORE(id, 0, lanes_id);
     ROW_STORE(touching, 0, lanes_touching);
     for (uint l = 0; l < lanes; l++) {
-        impulse[l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], 0.0f);
+        impulse[l] = (float4)(lanes_x[l], lanes_y[l], lanes_z[l], (float)lanes_touching[l]);
         if (lanes_id[l] < particle_count) counts[lanes_id[l]] = (uint)lanes_touching[l];
     }
 }

@@ -150,26 +150,50 @@ inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, fl
     return f;
 }
 
+/* The physical integrators' step size guard for a particle in `contacts`
+ * contacts. Their explicit step is stable while, for every mode,
+ * dt^2 w^2 + 2 dt g < 4 (w^2 a stiffness and g a damping eigenvalue); by
+ * Gershgorin on the contact Jacobians w^2 <= 2 c SPRING and g <= 2 c
+ * (DAMPING + SHEAR), so s = c (SPRING dt^2 + 2 (DAMPING + SHEAR) dt) < 2
+ * suffices. Where s is larger the particle's whole acceleration is divided
+ * by s/2 (one Jacobi step of implicit Euler: the equilibrium stays where it
+ * is, stiff piles just respond more slowly). Below the bound, and so as dt
+ * shrinks, the step is the plain explicit one. */
+inline float contact_inertia(float contacts, ngrid_physics P) {
+    float dt = P.time_step;
+    float s = contacts * (P.spring * dt * dt + 2.0f * (P.damping + P.shear) * dt);
+    return fmax(1.0f, 0.5f * s);
+}
+
 /* One particle's step after the gather: collider, gravity, global damping,
  * the integrator, the speed clamp and the walls. `push` is the sum of its
- * contact terms, vel_before its velocity when they were computed. Sets
- * *moved when the particle changed position and motion is tracked. */
+ * contact terms (w: how many), vel_before its velocity when they were
+ * computed. Sets *moved when the particle changed position and motion is
+ * tracked. */
 inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 push, uint id,
                                ngrid_physics P, __global uint *moved) {
     float4 p = *pos, v = dims_mask(vel_before);
+    float contacts = push.w;
     if (HAS_COLLIDER(P)) {
         float4 centre = (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f);
         float4 to_collider = dims_mask(centre - p), n;
         float reach = P.radius + P.collider[3], dist;
-        if (shape_contact(to_collider, reach, id, 0xFFFFFFFFu, &n, &dist, P))
+        if (shape_contact(to_collider, reach, id, 0xFFFFFFFFu, &n, &dist, P)) {
             push += pair_push(n, dist, to_collider, -v, reach, P);
+            contacts += 1.0f;
+        }
     }
-    /* EULER: pushes are impulses (the sample); otherwise accelerations. */
-    float scale = INTEGRATOR(P) == INTEGRATOR_EULER ? P.kick : P.time_step * P.kick;
+    /* EULER: pushes are impulses (the sample, as is); otherwise
+     * accelerations, guarded in stiff piles. */
+    float scale = P.kick, kick = P.time_step * P.kick;
+    if (INTEGRATOR(P) != INTEGRATOR_EULER) {
+        kick /= contact_inertia(contacts, P);
+        scale = kick;
+    }
     v += dims_mask(push) * scale;
     if (HAS_GRAVITY(P)) {
         float4 g = (float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f);
-        v += dims_mask(g) * (P.time_step * P.kick);
+        v += dims_mask(g) * kick;
     }
     if (HAS_GLOBAL_DAMPING(P)) v *= P.global_damping;
     if (HAS_MAX_SPEED(P)) {

@@ -76,13 +76,22 @@ static void add_pair_push(const ngridi_physics *P, uint32_t dims, const double *
     }
 }
 
+/* contact_inertia() of cl/physics.cl: the physical integrators' guard. */
+static double contact_inertia(const ngridi_physics *P, double contacts) {
+    double dt = P->time_step;
+    double s = contacts * ((double)P->spring * dt * dt + 2.0 * ((double)P->damping + P->shear) * dt);
+    return s > 2.0 ? 0.5 * s : 1.0;
+}
+
 /* integrate_particle() of cl/physics.cl: collider, the integrator's velocity
  * update (EULER: pushes as impulses; SYMPLECTIC_EULER and VERLET: as
- * accelerations times dt; both scaled by the kick, 0.5 on VERLET's first
- * step), gravity, global damping, the speed clamp, p += v*dt, the walls. */
+ * accelerations times dt over the contact inertia; both scaled by the kick,
+ * 0.5 on VERLET's first step), gravity, global damping, the speed clamp,
+ * p += v*dt, the walls. */
+
 static void integrate(const ngridi_physics *P, uint32_t dims, uint32_t id, double *p, double *v,
-                      const double *v_before, const double *impulse) {
-    double push[3] = {0.0, 0.0, 0.0};
+                      const double *v_before, const double *impulse, uint32_t touching) {
+    double push[3] = {0.0, 0.0, 0.0}, contacts = touching;
     for (uint32_t k = 0; k < dims; k++)
         push[k] = impulse[k];
     if (P->collider[3] > 0.0f) {
@@ -92,14 +101,19 @@ static void integrate(const ngridi_physics *P, uint32_t dims, uint32_t id, doubl
             rel_vel[k] = -v_before[k];
         }
         double reach = (double)P->radius + P->collider[3];
-        if (shape_contact(P, dims, rel, reach, id, 0xFFFFFFFFu, n, &dist))
+        if (shape_contact(P, dims, rel, reach, id, 0xFFFFFFFFu, n, &dist)) {
             add_pair_push(P, dims, n, dist, rel, rel_vel, reach, push);
+            contacts += 1.0;
+        }
     }
-    double kick = P->kick;
-    double scale = P->integrator == NGRID_INTEGRATOR_EULER ? kick : (double)P->time_step * kick;
+    double scale = P->kick, kick = (double)P->time_step * P->kick;
+    if (P->integrator != NGRID_INTEGRATOR_EULER) {
+        kick /= contact_inertia(P, contacts);
+        scale = kick;
+    }
     for (uint32_t k = 0; k < dims; k++) {
         v[k] = v_before[k] + push[k] * scale;
-        v[k] += P->gravity[k] * ((double)P->time_step * kick);
+        v[k] += P->gravity[k] * kick;
         v[k] *= P->global_damping;
     }
     if (P->max_speed > 0.0f) {
@@ -130,6 +144,11 @@ int ngridi_reference_step(const ngridi_physics *phys, uint32_t dims, uint32_t n,
     if (!impulse) return NGRID_ERR_OUT_OF_MEMORY;
     double collide_dist = 2.0 * phys->radius;
     /* Every impulse from the state before the step, then the integration. */
+    uint32_t *touching_of = calloc(n ? n : 1, sizeof *touching_of);
+    if (!touching_of) {
+        free(impulse);
+        return NGRID_ERR_OUT_OF_MEMORY;
+    }
     for (uint32_t i = 0; i < n; i++) {
         uint32_t touching = 0;
         for (uint32_t c = cand_start[i]; c < cand_start[i + 1]; c++) {
@@ -147,14 +166,16 @@ int ngridi_reference_step(const ngridi_physics *phys, uint32_t dims, uint32_t n,
                 touching++;
             }
         }
+        touching_of[i] = touching;
         if (counts) counts[i] = touching;
     }
     for (uint32_t i = 0; i < n; i++) {
         double v_before[3];
         memcpy(v_before, &vel[(size_t)i * dims], dims * sizeof(double));
         integrate(phys, dims, i, &pos[(size_t)i * dims], &vel[(size_t)i * dims], v_before,
-                  &impulse[(size_t)i * dims]);
+                  &impulse[(size_t)i * dims], touching_of[i]);
     }
+    free(touching_of);
     free(impulse);
     return NGRID_OK;
 }

@@ -641,6 +641,65 @@ static void test_energy_bookkeeping(void **state) {
     check_energy(ctx, 1000, 3, NGRID_METHOD_UNIFORM_GRID); /* records in cell order */
 }
 
+/* ---- the physical integrators' guard for stiff contacts ---- */
+
+/* A row of 16 discs compressed wall to wall (spacing 1.8 R), no gravity,
+ * at a dt where the sample's spring (physical 1.0) gives SPRING dt^2 =
+ * 2.25: the chain's fastest mode is past the explicit limit (dt^2 * 4
+ * SPRING = 9 > 4), and the same physics under EULER must blow up, or the
+ * case proves nothing. SYMPLECTIC_EULER and VERLET, guarded, must keep the
+ * kinetic energy below the spring energy the row started with. */
+static double chain_run(ngrid_context *ctx, int integrator, double *start_energy) {
+    const uint32_t n = 16, dims = 2;
+    const double dt = 1.5, spring = 1.0;
+    const double radius = 2.0 / (2.0 + 1.8 * (n - 1)); /* the row spans [-1, 1] */
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    begin_config(ctx, sim);
+    set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID);
+    set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, radius);
+    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    set_contact(ctx, sim, integrator, dt, spring, 0.02 / 0.5, 0.1 / 0.5);
+    end_config(ctx, sim);
+    float pos[32], vel[32] = {0};
+    for (uint32_t i = 0; i < n; i++) {
+        pos[2 * i] = (float)(-1.0 + radius + 1.8 * radius * i);
+        pos[2 * i + 1] = 0.0f;
+    }
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    const double overlap = 0.2 * radius;
+    *start_energy = (n - 1) * 0.5 * spring * overlap * overlap;
+    double peak = 0.0;
+    for (int step = 0; step < 400; step += 10) {
+        NGT_OK(ctx, ngrid_sim_step(sim, 10));
+        double kinetic = metric(ctx, sim, NGRID_METRIC_KINETIC_ENERGY);
+        if (!isfinite(kinetic)) {
+            peak = INFINITY;
+            break;
+        }
+        peak = fmax(peak, kinetic);
+    }
+    ngrid_sim_destroy(sim);
+    return peak;
+}
+
+static void test_stiff_chain_guard(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    double start = 0.0;
+    double euler = chain_run(ctx, NGRID_INTEGRATOR_EULER, &start);
+    if (!(euler > 20.0 * start))
+        fail_msg("euler: peak kinetic energy %.3g, start %.3g: the case is not past the explicit "
+                 "limit",
+                 euler, start);
+    for (size_t i = 1; i < 3; i++) {
+        double peak = chain_run(ctx, INTEGRATORS[i], &start);
+        if (!(peak <= start))
+            fail_msg("%s: peak kinetic energy %.3g above the starting spring energy %.3g",
+                     INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start);
+        print_message("stiff chain: %s peak kinetic %.3g (start %.3g); euler %.3g\n",
+                      INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start, euler);
+    }
+}
+
 /* ---- one step against the CPU reference ---- */
 
 typedef struct ref_case {
@@ -726,6 +785,16 @@ static void check_reference(ngrid_context *ctx, const ref_case *rc) {
         contacts += dev_counts[i];
     }
     if (contacts == 0) fail_msg("%s: no contacts: the case tests nothing", what);
+    /* The physical integrators' stiffness guard must act on some particles
+     * and not on others (contact_inertia in cl/physics.cl). */
+    uint32_t guarded = 0;
+    double dt = phys.time_step, per_contact = (double)phys.spring * dt * dt +
+                                              2.0 * ((double)phys.damping + phys.shear) * dt;
+    for (uint32_t i = 0; i < n && rc->integrator != NGRID_INTEGRATOR_EULER; i++)
+        guarded += ref_counts[i] * per_contact > 2.0;
+    if (rc->integrator != NGRID_INTEGRATOR_EULER && (guarded == 0 || guarded == n))
+        fail_msg("%s: the stiffness guard acts on %u of %u particles", what, (unsigned)guarded,
+                 (unsigned)n);
     for (size_t i = 0; i < k; i++) {
         if (!(fabs((double)dp[i] - rp[i]) <= 1e-5 * fmax(1.0, fabs(rp[i]))))
             fail_msg("%s: id %zu axis %zu: position %.9g, reference %.9g", what, i / dims, i % dims,
@@ -753,9 +822,10 @@ static void check_reference(ngrid_context *ctx, const ref_case *rc) {
             fail_msg("%s: id %u: velocity error %.3g (|v| %.3g, rms %.3g)", what, (unsigned)i,
                      sqrt(e2), sqrt(v2), rms);
     }
-    print_message("%s: %llu contact ends; velocity error %.2g relative; the step changed "
-                  "velocities by %.2g relative\n",
-                  what, (unsigned long long)contacts, sqrt(diff2 / norm2), sqrt(change2 / norm2));
+    print_message("%s: %llu contact ends, %u particles guarded; velocity error %.2g relative; "
+                  "the step changed velocities by %.2g relative\n",
+                  what, (unsigned long long)contacts, (unsigned)guarded, sqrt(diff2 / norm2),
+                  sqrt(change2 / norm2));
     ngt_free_lattice(&l);
     free(start);
     free(cand);
@@ -804,6 +874,7 @@ int main(void) {
         cmocka_unit_test(test_injection),
         cmocka_unit_test(test_convergence_pair),
         cmocka_unit_test(test_convergence_pile),
+        cmocka_unit_test(test_stiff_chain_guard),
     };
     return cmocka_run_group_tests_name("stability", tests, ngt_group_setup, ngt_group_teardown);
 }

@@ -118,9 +118,14 @@ typedef struct ngrid_sim ngrid_sim;
  *   an impulse (unit mass, the time step folded into the parameters):
  *   v += F + collider;  v += g*dt;  v *= GLOBAL_DAMPING;  p += v*dt.
  * SYMPLECTIC_EULER and VERLET take F as an acceleration in physical units:
- *   v += (F + collider)*dt + g*dt, then the same damping and p += v*dt.
- *   VERLET is leapfrog: the stored velocity is the half-step one, and the
- *   first step after a scene load or state write kicks by dt/2.
+ *   v += (F + collider + g)*dt/m, then the same damping and p += v*dt.
+ *   m guards stiff piles: for a particle in c contacts (the collider counts)
+ *   s = c*(SPRING*dt^2 + 2*(DAMPING + SHEAR)*dt), and m = max(1, s/2); below
+ *   s = 2 the explicit step is stable for any arrangement of contacts, above
+ *   it the step shrinks to stay so (the rest state is unchanged; as dt
+ *   shrinks m becomes 1). VERLET is leapfrog: the stored velocity is the
+ *   half-step one, and the first step after a scene load or state write
+ *   kicks by dt/2.
  * So EULER with parameters s at time step dt is the physical form with
  * s/dt: SPRING_physical = SPRING_euler/dt, likewise DAMPING, SHEAR and
  * ATTRACTION. Walls clamp and reflect (BOUNDARY_DAMPING) for all three. */
