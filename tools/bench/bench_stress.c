@@ -27,6 +27,9 @@ const char *const stress_scenario_names[SC_COUNT] = {
 #define DT_FIRST 0.125
 #define DT_RATIO 1.4142135623730951
 #define DT_LAST 4.0
+/* Then geometric bisections between the last stable and the first unstable
+ * dt: 3 narrow the sqrt(2) bracket to 2^(1/16), ~4%. */
+#define DT_REFINE 3
 
 #define COINCIDENT_PARTICLES 1024u
 #define COINCIDENT_STEPS 1000
@@ -543,12 +546,12 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     struct stress_row r;
     bench_config cfg;
     char label[96], series[512] = "", first_fail[200] = "";
-    double dt, best = 0.0;
+    double dt, best = 0.0, unstable = 0.0;
     int k, outcome = 0;
     size_t used;
 
     stress_label(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
-    bench_progress_row(&st->s.progress, label, 8.0 * st->opt->sweep_steps * n);
+    bench_progress_row(&st->s.progress, label, (8.0 + DT_REFINE) * st->opt->sweep_steps * n);
     memset(&best_w, 0, sizeof(best_w));
     for (k = 0, dt = DT_FIRST; dt <= DT_LAST * 1.0001; k++, dt = DT_FIRST * pow(DT_RATIO, k)) {
         outcome = sweep_trial(st, integrator, dims, dt, label, &w, &cfg);
@@ -559,7 +562,22 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
         if (outcome != 0) {
             snprintf(first_fail, sizeof(first_fail), "%.4g: %s", dt,
                      w.reason[0] ? w.reason : "stopped early");
+            unstable = dt;
             break;
+        }
+        best = dt;
+        best_w = w;
+    }
+    for (k = 0; k < DT_REFINE && best > 0 && unstable > 0; k++) {
+        dt = sqrt(best * unstable);
+        outcome = sweep_trial(st, integrator, dims, dt, label, &w, &cfg);
+        if (outcome < 0) return;
+        used = strlen(series);
+        snprintf(series + used, sizeof(series) - used, ", %.4g %s", dt,
+                 outcome == 0 ? "ok" : "FAIL");
+        if (outcome != 0) {
+            unstable = dt;
+            continue;
         }
         best = dt;
         best_w = w;
