@@ -37,6 +37,7 @@ const char *const stress_scenario_names[SC_COUNT] = {
 #define INJECTION_STEPS 1000
 #define INJECTION_SPEED 5.0 /* times 2R/dt */
 #define DAM_STEPS 1000
+#define DAM_MAX_PASSES 16
 
 /* ---- Physics per integrator ------------------------------------------- */
 
@@ -763,84 +764,139 @@ static void injection(struct stress *st, int integrator, int dims) {
     stress_row_done(st, &r);
 }
 
-/* The dam on the neighborhood grid with the incremental sort, and beside it
- * the same with the full sort, sample for sample. */
-static void dam(struct stress *st, int integrator, int dims) {
-    const uint32_t n = st->opt->particles;
-    bench_config cfg[2];
-    struct stress_setup su[2];
-    struct stress_hook hu[2];
-    ngrid_sim *sim[2] = {NULL, NULL};
-    struct criteria c = {0.0, 0, 0};
-    struct watch w;
+/* One dam run on the neighborhood grid: the contact recall at every sample
+ * into recall[] (DAM_STEPS / sample_every + 2 entries), the watch of its
+ * samples into *w. Returns the status (what says which call failed). */
+static int dam_run(struct stress *st, ngrid_sim *sim, double *recall, struct watch *w, char *what,
+                   size_t cap) {
+    const struct criteria c = {0.0, 0, 0};
     struct sample x;
-    struct stress_row r;
-    char label[96], what[128] = "";
-    double worst = 0.0, worst_inc = 0.0, worst_full = 0.0, rec[2] = {0.0, 0.0};
-    int status = NGRID_OK, k, done = 0, worst_step = 0;
-
-    stress_label(label, sizeof(label), SC_DAM, integrator, dims);
-    bench_progress_row(&st->s.progress, label, 2.0 * DAM_STEPS * n);
-    for (k = 0; k < 2; k++) {
-        cfg[k] = stress_config(st, integrator, dims, NGRID_SCENE_DAM, n);
-        cfg[k].method = NGRID_METHOD_NEIGHBORHOOD_GRID;
-        cfg[k].sort = k == 0 ? NGRID_SORT_INCREMENTAL : NGRID_SORT_FULL;
-        memset(&su[k], 0, sizeof(su[k]));
-        su[k].integrator = integrator;
-        su[k].dt = 0.5;
-        if (stress_open_run(st, &cfg[k], &su[k], &hu[k], label, &sim[k]) != NGRID_OK) {
-            ngrid_sim_destroy(sim[0]);
-            return;
-        }
-    }
-    memset(&w, 0, sizeof(w));
+    int status = NGRID_OK, done = 0, k = 0;
+    memset(w, 0, sizeof(*w));
     for (;;) {
-        for (k = 0; k < 2 && status == NGRID_OK; k++) {
-            status = ngrid_sim_measure(sim[k], NGRID_METRIC_CONTACT_RECALL, &rec[k]);
-            if (status != NGRID_OK) snprintf(what, sizeof(what), "measuring contact_recall");
-        }
-        if (status == NGRID_OK) status = take_sample(sim[0], &x, what, sizeof(what));
-        if (status != NGRID_OK) break;
-        watch_add(&w, &x, done, &c);
-        if (rec[1] - rec[0] > worst || done == 0) {
-            worst = rec[1] - rec[0];
-            worst_inc = rec[0];
-            worst_full = rec[1];
-            worst_step = done;
-        }
+        status = ngrid_sim_measure(sim, NGRID_METRIC_CONTACT_RECALL, &recall[k++]);
+        if (status != NGRID_OK) snprintf(what, cap, "measuring contact_recall");
+        if (status == NGRID_OK) status = take_sample(sim, &x, what, cap);
+        if (status != NGRID_OK) return status;
+        watch_add(w, &x, done, &c);
         bench_progress_tick(&st->s.progress, done, DAM_STEPS);
-        if (done >= DAM_STEPS || x.nonfinite > 0) break;
+        if (done >= DAM_STEPS || x.nonfinite > 0) return NGRID_OK;
         {
             int chunk =
                 DAM_STEPS - done < st->opt->sample_every ? DAM_STEPS - done : st->opt->sample_every;
-            for (k = 0; k < 2 && status == NGRID_OK; k++) {
-                status = ngrid_sim_step(sim[k], (uint32_t)chunk);
-                if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
-                if (status != NGRID_OK) snprintf(what, sizeof(what), "ngrid_sim_step");
+            status = ngrid_sim_step(sim, (uint32_t)chunk);
+            if (status == NGRID_OK) status = ngrid_sim_finish(sim);
+            if (status != NGRID_OK) {
+                snprintf(what, cap, "ngrid_sim_step");
+                return status;
             }
             done += chunk;
         }
-        if (status != NGRID_OK) break;
     }
+}
+
+/* Opens and runs the dam with the given sort (and passes). Returns the
+ * status; on failure the run is reported and the row not produced. */
+static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int passes,
+                      const char *label, double *recall, struct watch *w, bench_config *cfg_out) {
+    bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_DAM, st->opt->particles);
+    struct stress_setup su;
+    struct stress_hook hu;
+    ngrid_sim *sim = NULL;
+    char what[128] = "";
+    int status;
+    cfg.method = NGRID_METHOD_NEIGHBORHOOD_GRID;
+    cfg.sort = sort;
+    cfg.passes = passes;
+    memset(&su, 0, sizeof(su));
+    su.integrator = integrator;
+    su.dt = 0.5;
+    *cfg_out = cfg;
+    status = stress_open_run(st, &cfg, &su, &hu, label, &sim);
+    if (status != NGRID_OK) return status;
+    status = dam_run(st, sim, recall, w, what, sizeof(what));
     if (status != NGRID_OK) {
-        ngrid_sim_destroy(sim[1]);
-        stress_run_failed(st, sim[0], NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
-        return;
+        stress_run_failed(st, sim, NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
+        return status;
     }
-    stress_row_init(&r, stress_scenario_names[SC_DAM], integrator, dims, n, &cfg[0]);
+    ngrid_sim_destroy(sim);
+    return NGRID_OK;
+}
+
+/* The largest shortfall of inc[] against full[] over n samples (its index). */
+static int worst_shortfall(const double *inc, const double *full, int n) {
+    int k, worst = 0;
+    for (k = 1; k < n; k++)
+        if (full[k] - inc[k] > full[worst] - inc[worst]) worst = k;
+    return worst;
+}
+
+/* The dam on the neighborhood grid with the incremental sort (--passes),
+ * judged against the same run with the full sort, sample for sample; when
+ * it falls behind, the passes are doubled (up to DAM_MAX_PASSES) to report
+ * how many would keep up. */
+static void dam(struct stress *st, int integrator, int dims) {
+    const uint32_t n = st->opt->particles;
+    const int samples = DAM_STEPS / st->opt->sample_every + 2;
+    double *full = calloc((size_t)samples, sizeof(double));
+    double *inc = calloc((size_t)samples, sizeof(double));
+    double *more_inc = calloc((size_t)samples, sizeof(double));
+    bench_config cfg, ignored;
+    struct watch w, full_w;
+    struct stress_row r;
+    char label[96], enough[96] = "";
+    int worst, used, passes, tracks = 0;
+
+    stress_label(label, sizeof(label), SC_DAM, integrator, dims);
+    bench_progress_row(&st->s.progress, label, 3.0 * DAM_STEPS * n);
+    if (!full || !inc || !more_inc) {
+        bench_run_not_produced(&st->s, NGRID_METHOD_NEIGHBORHOOD_GRID, label,
+                               NGRID_ERR_OUT_OF_MEMORY, "allocating the recall series");
+        bench_progress_done(&st->s.progress, "not produced", 0);
+        goto done;
+    }
+    if (dam_sorted(st, integrator, dims, NGRID_SORT_FULL, 1, label, full, &full_w, &ignored) !=
+            NGRID_OK ||
+        dam_sorted(st, integrator, dims, NGRID_SORT_INCREMENTAL, st->opt->passes, label, inc, &w,
+                   &cfg) != NGRID_OK)
+        goto done;
+    used = w.samples < full_w.samples ? w.samples : full_w.samples;
+    worst = worst_shortfall(inc, full, used);
+    stress_row_init(&r, stress_scenario_names[SC_DAM], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = 0.5;
-    r.pass = !w.failed && w.steps_run == DAM_STEPS && worst <= DAM_RECALL_TOLERANCE;
+    r.pass = !w.failed && w.steps_run == DAM_STEPS && full[worst] - inc[worst] <= DAM_RECALL_TOLERANCE;
+    /* How many passes would keep up (not judged: the row is about --passes). */
+    for (passes = 2 * st->opt->passes; !r.pass && passes <= DAM_MAX_PASSES; passes *= 2) {
+        struct watch more;
+        int k;
+        if (dam_sorted(st, integrator, dims, NGRID_SORT_INCREMENTAL, passes, label, more_inc,
+                       &more, &ignored) != NGRID_OK)
+            goto done; /* reported, and the row not produced */
+        k = worst_shortfall(more_inc, full, more.samples < used ? more.samples : used);
+        if (full[k] - more_inc[k] <= DAM_RECALL_TOLERANCE) {
+            tracks = passes;
+            break;
+        }
+    }
+    if (!r.pass)
+        snprintf(enough, sizeof(enough),
+                 tracks ? "; %d passes keep up" : "; %d passes do not keep up either",
+                 tracks ? tracks : DAM_MAX_PASSES);
     snprintf(r.detail, sizeof(r.detail),
-             "%s%sdam collapse, incremental sort beside the full sort; criteria 0 non-finite, 0 "
-             "escaped, recall within %g of the full sort's at every sample: worst %.4f vs %.4f "
-             "(%+.4f) at step %d, end %.4f vs %.4f; max penetration %.3g R (not judged: missed "
-             "contacts)",
-             w.failed ? w.reason : "", w.failed ? "; " : "", DAM_RECALL_TOLERANCE, worst_inc,
-             worst_full, worst_inc - worst_full, worst_step, rec[0], rec[1], w.max_penetration);
-    ngrid_sim_destroy(sim[0]);
-    ngrid_sim_destroy(sim[1]);
+             "%s%sdam collapse, incremental sort (passes %d) beside the full sort; criteria 0 "
+             "non-finite, 0 escaped, recall within %g of the full sort's at every sample: worst "
+             "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (not "
+             "judged: missed contacts)",
+             w.failed ? w.reason : "", w.failed ? "; " : "", st->opt->passes, DAM_RECALL_TOLERANCE,
+             inc[worst], full[worst], inc[worst] - full[worst],
+             worst * st->opt->sample_every < DAM_STEPS ? worst * st->opt->sample_every : DAM_STEPS,
+             inc[used - 1], full[used - 1], enough, w.max_penetration);
     stress_row_done(st, &r);
+done:
+    free(full);
+    free(inc);
+    free(more_inc);
 }
 
 /* ---- Main ------------------------------------------------------------- */
