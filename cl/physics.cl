@@ -150,19 +150,22 @@ inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, fl
     return f;
 }
 
-/* The physical integrators' step size guard for a particle in `contacts`
- * contacts. Their explicit step is stable while, for every mode,
- * dt^2 w^2 + 2 dt g < 4 (w^2 a stiffness and g a damping eigenvalue); by
- * Gershgorin on the contact Jacobians w^2 <= 2 c SPRING and g <= 2 c
- * (DAMPING + SHEAR), so s = c (SPRING dt^2 + 2 (DAMPING + SHEAR) dt) < 2
- * suffices. Where s is larger the particle's whole acceleration is divided
- * by s/2 (one Jacobi step of implicit Euler: the equilibrium stays where it
- * is, stiff piles just respond more slowly). Below the bound, and so as dt
- * shrinks, the step is the plain explicit one. */
+/* The physical integrators' guard for a particle in `contacts` contacts:
+ * its whole acceleration (contacts, collider, gravity) is divided by
+ * m = max(1, s / 1.9), s = contacts ((SPRING + |ATTRACTION|) dt^2 +
+ * 2 (DAMPING + SHEAR) dt): mass scaling. Symplectic Euler with per-particle
+ * masses M, damping C and stiffness K stays stable while
+ * M - dt/2 C - dt^2/4 K is positive definite; Gershgorin by rows of 2x2..3x3
+ * blocks bounds the last two terms by s/2 for a particle (each contact adds
+ * at most SPRING + |ATTRACTION| of stiffness while the overlap is below R),
+ * so m > s/2 suffices, with a 5% margin. The rest state (forces + gravity =
+ * 0) does not move; where s < 1.9, and so as dt shrinks, the step is the
+ * plain explicit one. */
 inline float contact_inertia(float contacts, ngrid_physics P) {
     float dt = P.time_step;
-    float s = contacts * (P.spring * dt * dt + 2.0f * (P.damping + P.shear) * dt);
-    return fmax(1.0f, 0.5f * s);
+    float s = contacts * ((P.spring + fabs(P.attraction)) * dt * dt +
+                          2.0f * (P.damping + P.shear) * dt);
+    return fmax(1.0f, s / 1.9f);
 }
 
 /* One particle's step after the gather: collider, gravity, global damping,

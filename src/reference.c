@@ -79,8 +79,9 @@ static void add_pair_push(const ngridi_physics *P, uint32_t dims, const double *
 /* contact_inertia() of cl/physics.cl: the physical integrators' guard. */
 static double contact_inertia(const ngridi_physics *P, double contacts) {
     double dt = P->time_step;
-    double s = contacts * ((double)P->spring * dt * dt + 2.0 * ((double)P->damping + P->shear) * dt);
-    return s > 2.0 ? 0.5 * s : 1.0;
+    double s = contacts * (((double)P->spring + fabs((double)P->attraction)) * dt * dt +
+                           2.0 * ((double)P->damping + P->shear) * dt);
+    return s > 1.9 ? s / 1.9 : 1.0;
 }
 
 /* integrate_particle() of cl/physics.cl: collider, the integrator's velocity
@@ -88,7 +89,6 @@ static double contact_inertia(const ngridi_physics *P, double contacts) {
  * accelerations times dt over the contact inertia; both scaled by the kick,
  * 0.5 on VERLET's first step), gravity, global damping, the speed clamp,
  * p += v*dt, the walls. */
-
 static void integrate(const ngridi_physics *P, uint32_t dims, uint32_t id, double *p, double *v,
                       const double *v_before, const double *impulse, uint32_t touching) {
     double push[3] = {0.0, 0.0, 0.0}, contacts = touching;

@@ -352,6 +352,10 @@ static ngrid_sim *path_sim(ngrid_context *ctx, uint32_t n, uint32_t dims, int me
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, r));
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_SPECIALIZE, specialize));
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
+    /* A physical integrator: its stiffness guard reads the contact count
+     * each kernel writes beside its sums (cl/physics.cl). */
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_INTEGRATOR,
+                                      NGRID_INTEGRATOR_SYMPLECTIC_EULER));
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
     return sim;
 }

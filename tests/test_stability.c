@@ -649,13 +649,13 @@ static void test_energy_bookkeeping(void **state) {
  * SPRING = 9 > 4), and the same physics under EULER must blow up, or the
  * case proves nothing. SYMPLECTIC_EULER and VERLET, guarded, must keep the
  * kinetic energy below the spring energy the row started with. */
-static double chain_run(ngrid_context *ctx, int integrator, double *start_energy) {
+static double chain_run(ngrid_context *ctx, int method, int integrator, double *start_energy) {
     const uint32_t n = 16, dims = 2;
     const double dt = 1.5, spring = 1.0;
     const double radius = 2.0 / (2.0 + 1.8 * (n - 1)); /* the row spans [-1, 1] */
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     begin_config(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID);
+    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
     set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, radius);
     set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
     set_contact(ctx, sim, integrator, dt, spring, 0.02 / 0.5, 0.1 / 0.5);
@@ -682,21 +682,30 @@ static double chain_run(ngrid_context *ctx, int integrator, double *start_energy
     return peak;
 }
 
+/* Both exact methods, so that their kernels' contact counts reach the
+ * guard (the neighborhood grid's reach it in check_reference and in
+ * test_ngrid's path tests: a row of 16 folded into a 4x4 lattice misses a
+ * fifth of its contacts, which no step guard can make up for). */
 static void test_stiff_chain_guard(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
-    double start = 0.0;
-    double euler = chain_run(ctx, NGRID_INTEGRATOR_EULER, &start);
-    if (!(euler > 20.0 * start))
-        fail_msg("euler: peak kinetic energy %.3g, start %.3g: the case is not past the explicit "
-                 "limit",
-                 euler, start);
-    for (size_t i = 1; i < 3; i++) {
-        double peak = chain_run(ctx, INTEGRATORS[i], &start);
-        if (!(peak <= start))
-            fail_msg("%s: peak kinetic energy %.3g above the starting spring energy %.3g",
-                     INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start);
-        print_message("stiff chain: %s peak kinetic %.3g (start %.3g); euler %.3g\n",
-                      INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start, euler);
+    static const int methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_BRUTE_FORCE};
+    static const char *const method_names[] = {"?", "ng", "ug", "brute"};
+    for (size_t m = 0; m < 2; m++) {
+        double start = 0.0;
+        double euler = chain_run(ctx, methods[m], NGRID_INTEGRATOR_EULER, &start);
+        if (!(euler > 20.0 * start))
+            fail_msg("%s euler: peak kinetic energy %.3g, start %.3g: the case is not past the "
+                     "explicit limit",
+                     method_names[methods[m]], euler, start);
+        for (size_t i = 1; i < 3; i++) {
+            double peak = chain_run(ctx, methods[m], INTEGRATORS[i], &start);
+            if (!(peak <= start))
+                fail_msg("%s %s: peak kinetic energy %.3g above the starting spring energy %.3g",
+                         method_names[methods[m]], INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start);
+            print_message("stiff chain, %s: %s peak kinetic %.3g (start %.3g); euler %.3g\n",
+                          method_names[methods[m]], INTEGRATOR_NAMES[INTEGRATORS[i]], peak, start,
+                          euler);
+        }
     }
 }
 
@@ -786,15 +795,19 @@ static void check_reference(ngrid_context *ctx, const ref_case *rc) {
     }
     if (contacts == 0) fail_msg("%s: no contacts: the case tests nothing", what);
     /* The physical integrators' stiffness guard must act on some particles
-     * and not on others (contact_inertia in cl/physics.cl). */
-    uint32_t guarded = 0;
-    double dt = phys.time_step, per_contact = (double)phys.spring * dt * dt +
-                                              2.0 * ((double)phys.damping + phys.shear) * dt;
-    for (uint32_t i = 0; i < n && rc->integrator != NGRID_INTEGRATOR_EULER; i++)
-        guarded += ref_counts[i] * per_contact > 2.0;
-    if (rc->integrator != NGRID_INTEGRATOR_EULER && (guarded == 0 || guarded == n))
-        fail_msg("%s: the stiffness guard acts on %u of %u particles", what, (unsigned)guarded,
-                 (unsigned)n);
+     * and not on others (contact_inertia in cl/physics.cl). The collider
+     * may add a contact: at least `guarded`, at most `guarded_at_most`. */
+    uint32_t guarded = 0, guarded_at_most = 0;
+    double dt = phys.time_step;
+    double per_contact = ((double)phys.spring + fabs((double)phys.attraction)) * dt * dt +
+                         2.0 * ((double)phys.damping + phys.shear) * dt;
+    for (uint32_t i = 0; i < n && rc->integrator != NGRID_INTEGRATOR_EULER; i++) {
+        guarded += ref_counts[i] * per_contact > 1.9;
+        guarded_at_most += (ref_counts[i] + 1) * per_contact > 1.9;
+    }
+    if (rc->integrator != NGRID_INTEGRATOR_EULER && (guarded == 0 || guarded_at_most == n))
+        fail_msg("%s: the stiffness guard acts on %u to %u of %u particles", what,
+                 (unsigned)guarded, (unsigned)guarded_at_most, (unsigned)n);
     for (size_t i = 0; i < k; i++) {
         if (!(fabs((double)dp[i] - rp[i]) <= 1e-5 * fmax(1.0, fabs(rp[i]))))
             fail_msg("%s: id %zu axis %zu: position %.9g, reference %.9g", what, i / dims, i % dims,

@@ -119,11 +119,12 @@ typedef struct ngrid_sim ngrid_sim;
  *   v += F + collider;  v += g*dt;  v *= GLOBAL_DAMPING;  p += v*dt.
  * SYMPLECTIC_EULER and VERLET take F as an acceleration in physical units:
  *   v += (F + collider + g)*dt/m, then the same damping and p += v*dt.
- *   m guards stiff piles: for a particle in c contacts (the collider counts)
- *   s = c*(SPRING*dt^2 + 2*(DAMPING + SHEAR)*dt), and m = max(1, s/2); below
- *   s = 2 the explicit step is stable for any arrangement of contacts, above
- *   it the step shrinks to stay so (the rest state is unchanged; as dt
- *   shrinks m becomes 1). VERLET is leapfrog: the stored velocity is the
+ *   m guards stiff piles (mass scaling): for a particle in c contacts (the
+ *   collider counts) s = c*((SPRING + |ATTRACTION|)*dt^2 + 2*(DAMPING +
+ *   SHEAR)*dt), and m = max(1, s/1.9). m > s/2 keeps the explicit step
+ *   stable by Gershgorin's bound for overlaps below R, whatever the
+ *   arrangement of contacts; below s = 1.9 the step is the plain one, so
+ *   as dt shrinks m becomes 1, and the rest state is unchanged. VERLET is leapfrog: the stored velocity is the
  *   half-step one, and the first step after a scene load or state write
  *   kicks by dt/2.
  * So EULER with parameters s at time step dt is the physical form with

@@ -546,7 +546,7 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     struct watch w, best_w;
     struct stress_row r;
     bench_config cfg;
-    char label[96], series[512] = "", first_fail[200] = "";
+    char label[96], series[512] = "", smallest_fail[200] = "";
     double dt, best = 0.0, unstable = 0.0;
     int k, outcome = 0;
     size_t used;
@@ -561,7 +561,7 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
         snprintf(series + used, sizeof(series) - used, "%s%.4g %s", used ? ", " : "", dt,
                  outcome == 0 ? "ok" : "FAIL");
         if (outcome != 0) {
-            snprintf(first_fail, sizeof(first_fail), "%.4g: %s", dt,
+            snprintf(smallest_fail, sizeof(smallest_fail), "%.4g: %s", dt,
                      w.reason[0] ? w.reason : "stopped early");
             unstable = dt;
             break;
@@ -577,6 +577,8 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
         snprintf(series + used, sizeof(series) - used, ", %.4g %s", dt,
                  outcome == 0 ? "ok" : "FAIL");
         if (outcome != 0) {
+            snprintf(smallest_fail, sizeof(smallest_fail), "%.4g: %s", dt,
+                     w.reason[0] ? w.reason : "stopped early");
             unstable = dt;
             continue;
         }
@@ -594,9 +596,9 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
                             "largest stable dt %.4g (stable: %d steps, 0 non-finite, 0 escaped, "
                             "penetration < %g R; same physics at every dt); tried %s",
                             best, st->opt->sweep_steps, STABLE_MAX_PENETRATION, series);
-    if (first_fail[0] && used < sizeof(r.detail))
-        used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; first unstable %s",
-                                 first_fail);
+    if (smallest_fail[0] && used < sizeof(r.detail))
+        used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; smallest unstable %s",
+                                 smallest_fail);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
                  best / st->euler_dt[dims]);
@@ -845,10 +847,10 @@ static void dam(struct stress *st, int integrator, int dims) {
     struct watch w, full_w;
     struct stress_row r;
     char label[96], enough[96] = "";
-    int worst, used, passes, tracks = 0;
+    int worst, used, passes, sound, tracks = 0, tried = 0;
 
     stress_label(label, sizeof(label), SC_DAM, integrator, dims);
-    bench_progress_row(&st->s.progress, label, 3.0 * DAM_STEPS * n);
+    bench_progress_row(&st->s.progress, label, 2.0 * DAM_STEPS * n); /* + any extra runs */
     if (!full || !inc || !more_inc) {
         bench_run_not_produced(&st->s, NGRID_METHOD_NEIGHBORHOOD_GRID, label,
                                NGRID_ERR_OUT_OF_MEMORY, "allocating the recall series");
@@ -865,31 +867,40 @@ static void dam(struct stress *st, int integrator, int dims) {
     stress_row_init(&r, stress_scenario_names[SC_DAM], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = 0.5;
-    r.pass = !w.failed && w.steps_run == DAM_STEPS && full[worst] - inc[worst] <= DAM_RECALL_TOLERANCE;
-    /* How many passes would keep up (not judged: the row is about --passes). */
-    for (passes = 2 * st->opt->passes; !r.pass && passes <= DAM_MAX_PASSES; passes *= 2) {
+    sound = !w.failed && w.steps_run == DAM_STEPS && !full_w.failed &&
+            full_w.steps_run == DAM_STEPS;
+    r.pass = sound && full[worst] - inc[worst] <= DAM_RECALL_TOLERANCE;
+    /* When only the recall falls behind: how many passes would keep up (not
+     * judged: the row is about --passes). A failed extra run ends the search
+     * and is said; the row stands. */
+    for (passes = 2 * st->opt->passes; sound && !r.pass && passes <= DAM_MAX_PASSES;
+         passes *= 2) {
         struct watch more;
         int k;
         if (dam_sorted(st, integrator, dims, NGRID_SORT_INCREMENTAL, passes, label, more_inc,
                        &more, &ignored) != NGRID_OK)
-            goto done; /* reported, and the row not produced */
+            break;
+        tried = passes;
+        if (more.failed || more.steps_run != DAM_STEPS) continue;
         k = worst_shortfall(more_inc, full, more.samples < used ? more.samples : used);
         if (full[k] - more_inc[k] <= DAM_RECALL_TOLERANCE) {
             tracks = passes;
             break;
         }
     }
-    if (!r.pass)
-        snprintf(enough, sizeof(enough),
-                 tracks ? "; %d passes keep up" : "; %d passes do not keep up either",
-                 tracks ? tracks : DAM_MAX_PASSES);
+    if (tracks)
+        snprintf(enough, sizeof(enough), "; %d passes keep up", tracks);
+    else if (tried)
+        snprintf(enough, sizeof(enough), "; %d..%d passes do not keep up either",
+                 2 * st->opt->passes, tried);
     snprintf(r.detail, sizeof(r.detail),
-             "%s%sdam collapse, incremental sort (passes %d) beside the full sort; criteria 0 "
+             "%s%s%sdam collapse, incremental sort (passes %d) beside the full sort; criteria 0 "
              "non-finite, 0 escaped, recall within %g of the full sort's at every sample: worst "
              "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (not "
              "judged: missed contacts)",
-             w.failed ? w.reason : "", w.failed ? "; " : "", st->opt->passes, DAM_RECALL_TOLERANCE,
-             inc[worst], full[worst], inc[worst] - full[worst],
+             w.failed ? w.reason : "", w.failed ? "; " : "",
+             full_w.failed ? "the full sort's run failed too; " : "", st->opt->passes,
+             DAM_RECALL_TOLERANCE, inc[worst], full[worst], inc[worst] - full[worst],
              worst * st->opt->sample_every < DAM_STEPS ? worst * st->opt->sample_every : DAM_STEPS,
              inc[used - 1], full[used - 1], enough, w.max_penetration);
     stress_row_done(st, &r);
