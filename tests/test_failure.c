@@ -10,7 +10,9 @@
  *   bitwise unchanged, down to the next steps;
  * - destroying a sim after a failed call releases every OpenCL object: the
  *   cl_context's reference count, less the program cache's, comes back to
- *   what it was (PoCL retains the context for each buffer and program).
+ *   what it was (PoCL retains the context for each buffer and program, and
+ *   drops its finished commands' references from a worker thread, so the
+ *   count may take a moment).
  * White-box: links ngrid_internal for the hooks and the context's cl_context.
  * NGRID_CL_SOURCE_DIR (from CMake) is the source tree's cl/ directory. */
 #define _POSIX_C_SOURCE 200809L
@@ -19,6 +21,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "internal.h"
@@ -37,6 +40,18 @@ static long context_refs(ngrid_context *ctx) {
     cl_int err = clGetContextInfo(ctx->cl, CL_CONTEXT_REFERENCE_COUNT, sizeof refs, &refs, NULL);
     if (err != CL_SUCCESS) fail_msg("clGetContextInfo(CL_CONTEXT_REFERENCE_COUNT) = %d", err);
     return (long)refs - ctx->program_count;
+}
+
+/* The context's references come back to `refs`. PoCL drops the references
+ * its finished commands hold from a worker thread, after clFinish has
+ * returned, so on a loaded machine that can take a moment: wait up to 2 s. */
+static void expect_refs_back(ngrid_context *ctx, long refs) {
+    long now = context_refs(ctx);
+    for (int tries = 0; now != refs && tries < 200; tries++) {
+        nanosleep(&(struct timespec){0, 10 * 1000 * 1000}, NULL);
+        now = context_refs(ctx);
+    }
+    assert_int_equal(now, refs);
 }
 
 /* A sim of n particles steps, reads back finite values and is destroyed. */
@@ -142,18 +157,18 @@ static void test_out_of_memory_create(void **state) {
         assert_null(sim);
         NGT_EXPECT_ERRMSG(ctx);
         assert_non_null(strstr(ngrid_context_errmsg(ctx), "device memory"));
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
         /* A smaller sim fits the same limit and works on the same context. */
         expect_working_sim(ctx, 1000, dims);
     }
     ngridi_context_set_memory_limit(ctx, 0);
-    assert_int_equal(context_refs(ctx), refs);
+    expect_refs_back(ctx, refs);
     /* And with the limit gone, the big one is no longer refused for memory. */
     ngrid_sim *big = NULL;
     int status = ngrid_sim_create(ctx, 1u << 16, 3, &big);
     NGT_EXPECT(ctx, NGRID_OK, status);
     ngrid_sim_destroy(big);
-    assert_int_equal(context_refs(ctx), refs);
+    expect_refs_back(ctx, refs);
 }
 
 /* The uniform grid allocates at its first step. A limit that lets some of
@@ -191,7 +206,7 @@ static void test_out_of_memory_step(void **state) {
         free(pos);
         snapshot_free(&before);
         ngrid_sim_destroy(sim);
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
     }
 }
 
@@ -210,10 +225,10 @@ static void test_destroy_after_failed_step(void **state) {
         NGT_EXPECT(ctx, NGRID_ERR_OUT_OF_MEMORY,
                    ngrid_sim_measure(sim, NGRID_METRIC_CONTACT_RECALL, &value));
         ngrid_sim_destroy(sim);
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
         ngridi_context_set_memory_limit(ctx, 0);
         expect_working_sim(ctx, 2048, dims);
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
     }
 }
 
@@ -319,13 +334,13 @@ static void test_broken_kernel_source(void **state) {
         if (!strstr(msg, "kernel build failed") || !diag)
             fail_msg("errmsg holds no build log:\n%s", msg);
         print_message("dims %u: build log: ...%.100s\n", (unsigned)dims, diag);
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
         /* A failed build is not cached: the embedded sources build on the
          * same context once the variable is gone. */
         unsetenv("NGRID_KERNEL_DIR");
         expect_working_sim(ctx, 500, dims);
         setenv("NGRID_KERNEL_DIR", dir, 1);
-        assert_int_equal(context_refs(ctx), refs);
+        expect_refs_back(ctx, refs);
         ngrid_context_destroy(ctx);
     }
 
