@@ -541,12 +541,34 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
     return w->failed || w->steps_run < st->opt->sweep_steps ? 1 : 0;
 }
 
+/* What a sweep tried ("0.125 ok, ...") and why its smallest unstable dt
+ * failed. */
+struct sweep_log {
+    char series[512];
+    char smallest_fail[200];
+};
+
+/* One trial of the sweep, logged: 0 stable, 1 not, or a negative status. */
+static int logged_trial(struct stress *st, int integrator, int dims, double dt, const char *label,
+                        struct watch *w, bench_config *cfg, struct sweep_log *log) {
+    int outcome = sweep_trial(st, integrator, dims, dt, label, w, cfg);
+    size_t used = strlen(log->series);
+    if (outcome < 0) return outcome; /* reported, and the row not produced */
+    snprintf(log->series + used, sizeof(log->series) - used, "%s%.4g %s", used ? ", " : "", dt,
+             outcome == 0 ? "ok" : "FAIL");
+    if (outcome != 0)
+        snprintf(log->smallest_fail, sizeof(log->smallest_fail), "%.4g: %s", dt,
+                 w->reason[0] ? w->reason : "stopped early");
+    return outcome;
+}
+
 static void dt_sweep(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     struct watch w, best_w;
     struct stress_row r;
+    struct sweep_log log = {"", ""};
     bench_config cfg;
-    char label[96], series[512] = "", smallest_fail[200] = "";
+    char label[96];
     double dt, best = 0.0, unstable = 0.0;
     int k, outcome = 0;
     size_t used;
@@ -555,14 +577,9 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     bench_progress_row(&st->s.progress, label, (8.0 + DT_REFINE) * st->opt->sweep_steps * n);
     memset(&best_w, 0, sizeof(best_w));
     for (k = 0, dt = DT_FIRST; dt <= DT_LAST * 1.0001; k++, dt = DT_FIRST * pow(DT_RATIO, k)) {
-        outcome = sweep_trial(st, integrator, dims, dt, label, &w, &cfg);
-        if (outcome < 0) return; /* reported, and the row not produced */
-        used = strlen(series);
-        snprintf(series + used, sizeof(series) - used, "%s%.4g %s", used ? ", " : "", dt,
-                 outcome == 0 ? "ok" : "FAIL");
+        outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
+        if (outcome < 0) return;
         if (outcome != 0) {
-            snprintf(smallest_fail, sizeof(smallest_fail), "%.4g: %s", dt,
-                     w.reason[0] ? w.reason : "stopped early");
             unstable = dt;
             break;
         }
@@ -571,14 +588,9 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     }
     for (k = 0; k < DT_REFINE && best > 0 && unstable > 0; k++) {
         dt = sqrt(best * unstable);
-        outcome = sweep_trial(st, integrator, dims, dt, label, &w, &cfg);
+        outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
         if (outcome < 0) return;
-        used = strlen(series);
-        snprintf(series + used, sizeof(series) - used, ", %.4g %s", dt,
-                 outcome == 0 ? "ok" : "FAIL");
         if (outcome != 0) {
-            snprintf(smallest_fail, sizeof(smallest_fail), "%.4g: %s", dt,
-                     w.reason[0] ? w.reason : "stopped early");
             unstable = dt;
             continue;
         }
@@ -595,10 +607,10 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     used = (size_t)snprintf(r.detail, sizeof(r.detail),
                             "largest stable dt %.4g (stable: %d steps, 0 non-finite, 0 escaped, "
                             "penetration < %g R; same physics at every dt); tried %s",
-                            best, st->opt->sweep_steps, STABLE_MAX_PENETRATION, series);
-    if (smallest_fail[0] && used < sizeof(r.detail))
+                            best, st->opt->sweep_steps, STABLE_MAX_PENETRATION, log.series);
+    if (log.smallest_fail[0] && used < sizeof(r.detail))
         used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; smallest unstable %s",
-                                 smallest_fail);
+                                 log.smallest_fail);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
                  best / st->euler_dt[dims]);
