@@ -11,8 +11,17 @@
  * order, so both kernels give the same bits. Spheres only; boxes use
  * ngrid_gather. WINDOW_RADIUS is that file's (compile-time when specialized). */
 
-/* NG_ROW_WIDTH, 4 or 8, comes with the build options (per device). */
-#if NG_ROW_WIDTH == 8
+/* NG_ROW_WIDTH, 4, 8 or 16, comes with the build options (per device). */
+#if NG_ROW_WIDTH == 16
+#define ROWF float16
+#define ROWI int16
+#define ROWU uint16
+#define ROW_VLOAD vload16
+#define ROW_STORE vstore16
+#define ROW_TO_FLOAT convert_float16
+#define ROW_AS_UINT as_uint16
+#define ROW_LANES (ROWI)(0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15)
+#elif NG_ROW_WIDTH == 8
 #define ROWF float8
 #define ROWI int8
 #define ROWU uint8
@@ -53,7 +62,10 @@ typedef float row_unaligned __attribute__((ext_vector_type(NG_ROW_WIDTH), aligne
 #endif
 #ifndef ROW_ANY
 inline int row_any(ROWI mask) {
-#if NG_ROW_WIDTH == 8
+#if NG_ROW_WIDTH == 16
+    int8 eight = mask.lo | mask.hi;
+    int4 four = eight.lo | eight.hi;
+#elif NG_ROW_WIDTH == 8
     int4 four = mask.lo | mask.hi;
 #else
     int4 four = mask;

@@ -226,13 +226,13 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     cl_device_fp_config fp = 0;
     clGetDeviceInfo(device, CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, NULL);
     ctx->correct_div_sqrt = (fp & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
-    /* The row gather's lanes: 8 where the device's float vectors hold 8 or
-     * more, else 4. On AVX-512, 16 lanes measured no faster than 8
-     * (data/bench/NOTES.md). */
+    /* The row gather's lanes: as many as the device's float vectors hold,
+     * 4, 8 or 16 (on AVX-512, 16 lanes: r=1 gather 1.64-1.76 ms against
+     * 2.16-2.58 with 8 at 262,144; data/bench/NOTES.md). */
     cl_uint native = 0;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, sizeof native,
                                    &native, NULL));
-    ctx->row_width = native >= 8 ? 8 : 4;
+    ctx->row_width = native >= 16 ? 16 : native >= 8 ? 8 : 4;
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)platform, 0};
     ctx->cl = clCreateContext(props, 1, &device, NULL, NULL, &err);
     NGRIDI_CL(ctx, err);
@@ -288,5 +288,5 @@ void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes) {
 }
 
 void ngridi_context_set_row_width(ngrid_context *ctx, uint32_t width) {
-    if (ctx && (width == 4 || width == 8)) ctx->row_width = width;
+    if (ctx && (width == 4 || width == 8 || width == 16)) ctx->row_width = width;
 }

@@ -182,7 +182,7 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     err |= clSetKernelArg(c, 7, sizeof grid, &grid);
     err |= clSetKernelArg(c, 8, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
-    cl_uint width = ctx->row_width;
+    cl_uint width = k->lane_width;
     size_t items = lanes ? ((size_t)records + width - 1) / width : records;
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }

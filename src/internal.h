@@ -64,6 +64,9 @@ typedef struct ngridi_kernels {
     cl_kernel force_error_values;
     cl_kernel reduce; /* partial sums or maxima per work-group */
     cl_kernel counts_values;
+    /* Last (release_kernels counts the kernels up to it): NG_ROW_WIDTH of this
+     * variant, which sizes its lane kernels' launches. */
+    uint32_t lane_width;
 } ngridi_kernels;
 
 /* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
@@ -110,7 +113,7 @@ struct ngrid_context {
     int is_cpu;
     int is_pocl;          /* PoCL: the kernels' NG_POCL code paths */
     int correct_div_sqrt; /* builds with -cl-fp32-correctly-rounded-divide-sqrt */
-    uint32_t row_width;   /* lanes of the row gather: 4 or 8 (NG_ROW_WIDTH) */
+    uint32_t row_width;   /* lanes of the row gather: 4, 8 or 16 (ngridi_lane_width) */
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
@@ -198,7 +201,9 @@ int ngridi_param_kind(int param);
 /* ---- programs (program.c) ---- */
 
 /* The program variant for these build options, built on first use. */
-int ngridi_program_get(ngrid_context *ctx, const char *options, const ngridi_kernels **out);
+/* The variant built with `options`, whose lane kernels run lane_width lanes. */
+int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_width,
+                       const ngridi_kernels **out);
 void ngridi_program_cache_release(ngrid_context *ctx);
 
 /* ---- simulation internals (sim.c) ---- */
@@ -231,6 +236,9 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim);
 #define NGRIDI_MAX_SORT_ROUNDS 256
 /* Gathers and collides into sim->force and sim->counts. */
 int ngridi_ng_gather(ngrid_sim *sim);
+/* NG_ROW_WIDTH of the variant iparam calls for: the context's row width, at
+ * most 8 for the uniform grid. */
+uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam);
 /* Build options of the sim's current kernel variant. */
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap);
 
@@ -289,9 +297,9 @@ enum {
 #define NGRIDI_SOA_ARRAYS 7
 #define NGRIDI_ROW_PAD 32
 /* The largest radius the row gather's padding allows: its loads reach
- * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 8
+ * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 16
  * (passed to the kernels as NG_ROW_MAX_RADIUS). */
-#define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 8 + 1)
+#define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 16 + 1)
 
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
  * ngrid_hash_collide_lanes). PoCL keeps each work-item's private temporaries

@@ -26,9 +26,19 @@ static void append(char *buf, size_t cap, const char *fmt, int value) {
     if (used < cap) snprintf(buf + used, cap - used, fmt, value);
 }
 
+uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
+    /* The uniform grid's lanes walk cell ranges of different lengths, so
+     * more of them idle: 16 lanes measured slower than 8 there (collide
+     * 9.7-10.8 against 7.5-7.9 ms at 262,144 on AVX-512). */
+    if (iparam[NGRID_PARAM_METHOD - 100] == NGRID_METHOD_UNIFORM_GRID && ctx->row_width > 8)
+        return 8;
+    return ctx->row_width;
+}
+
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
     snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d",
-             sim->dims, sim->ctx->row_width, NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS);
+             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD,
+             NGRIDI_ROW_MAX_RADIUS);
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
@@ -277,7 +287,7 @@ int ngridi_ng_gather(ngrid_sim *sim) {
     int status = rows || radius >= GATHER_ROW_PREFILTER_RADIUS
                      ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
                      : NGRID_OK;
-    cl_uint width = ctx->row_width;
+    cl_uint width = k->lane_width;
     size_t items = rows ? (size_t)(lx + width - 1) / width * ly * lz : cells;
     size_t group = rows ? ngridi_lane_group(ctx, g) : 0;
     return status == NGRID_OK ? ngridi_enqueue(sim, g, items, group, NGRID_PHASE_GATHER) : status;

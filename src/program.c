@@ -1,5 +1,6 @@
 /* Kernel sources (embedded at build time or read from NGRID_KERNEL_DIR) and
  * the per-context cache of program variants, keyed by build options. */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -77,9 +78,9 @@ static int load_sources(ngrid_context *ctx, char **out) {
 }
 
 static void release_kernels(ngridi_kernels *k) {
-    /* ngridi_kernels holds only cl_kernel members. */
+    /* ngridi_kernels holds cl_kernel members up to lane_width. */
     cl_kernel *all = (cl_kernel *)k;
-    for (size_t i = 0; i < sizeof *k / sizeof(cl_kernel); i++)
+    for (size_t i = 0; i < offsetof(ngridi_kernels, lane_width) / sizeof(cl_kernel); i++)
         if (all[i]) clReleaseKernel(all[i]);
 }
 
@@ -167,7 +168,8 @@ static int build_program(ngrid_context *ctx, const char *options, ngridi_program
     return NGRID_OK;
 }
 
-int ngridi_program_get(ngrid_context *ctx, const char *options, const ngridi_kernels **out) {
+int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_width,
+                       const ngridi_kernels **out) {
     for (int i = 0; i < ctx->program_count; i++) {
         if (strcmp(ctx->programs[i].options, options) == 0) {
             *out = &ctx->programs[i].kernels;
@@ -183,6 +185,7 @@ int ngridi_program_get(ngrid_context *ctx, const char *options, const ngridi_ker
     ngridi_program *slot = &ctx->programs[ctx->program_count];
     int status = build_program(ctx, options, slot);
     if (status != NGRID_OK) return status;
+    slot->kernels.lane_width = lane_width;
     ctx->program_count++;
     *out = &slot->kernels;
     return NGRID_OK;

@@ -139,7 +139,7 @@ static int create_buffers(ngrid_sim *sim) {
 static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const ngridi_kernels **out) {
     char options[NGRIDI_OPTIONS_CAP];
     ngridi_ng_build_options(sim, iparam, options, sizeof options);
-    return ngridi_program_get(sim->ctx, options, out);
+    return ngridi_program_get(sim->ctx, options, ngridi_lane_width(sim->ctx, iparam), out);
 }
 
 int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims, ngrid_sim **out) {

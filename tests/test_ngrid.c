@@ -393,7 +393,7 @@ static void test_gather_paths_agree(void **state) {
     /* The row kernel (a vector lane per cell, CPUs) and the per-cell kernel
      * execute the same arithmetic in the same order: the same bits, on rows
      * that are not a multiple of the vector width, with coincident pairs,
-     * specialized or not, with 4 and 8 lanes. */
+     * specialized or not, with 16, 8 and 4 lanes. */
     ngrid_context *ctx = ngt_ctx(state);
     for (int lattice = 0; lattice < 4; lattice++) {
         /* 3D 16x16x16 and 8x4x4, 2D 32x32 and 8x8: rows shorter than a vector too. */
@@ -412,8 +412,8 @@ static void test_gather_paths_agree(void **state) {
                  *cell_counts = ngt_alloc(sizeof(uint32_t) * n);
         const uint32_t device_width = ctx->row_width;
         for (uint32_t r = 1; r <= 3; r++) {
-            /* Both lane counts the library picks from (per device). */
-            ngridi_context_set_row_width(ctx, r == 2 ? 12 - device_width : device_width);
+            /* Every lane count the library picks from (per device): 16, 8, 4. */
+            ngridi_context_set_row_width(ctx, 16u >> (r - 1));
             for (int specialize = 0; specialize <= 1; specialize++) {
                 run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_ROWS, pos, vel,
                                 rows, rows_counts);
@@ -474,6 +474,8 @@ static void collide_run_free(collide_run *r) {
  * specialized (and generic at the device's width). */
 static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t crowd) {
     const uint32_t device_width = ctx->row_width;
+    /* The uniform grid runs at most 8 lanes (ngridi_lane_width). */
+    const uint32_t device_lanes = device_width > 8 ? 8 : device_width;
     ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
     const float radius = ngt_radius(probe);
     ngrid_sim_destroy(probe);
@@ -484,7 +486,7 @@ static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, u
     for (uint32_t width = 4; width <= 8; width += 4) {
         ngridi_context_set_row_width(ctx, width);
         for (int specialize = 0; specialize <= 1; specialize++) {
-            if (!specialize && width != device_width) continue; /* generic: one width */
+            if (!specialize && width != device_lanes) continue; /* generic: one width */
             for (int steps = 1; steps <= 12; steps += 11) {
                 run_collide_path(ctx, n, dims, specialize, NGRIDI_GATHER_PATH_ROWS, steps, pos, vel,
                                  &lanes);
