@@ -227,8 +227,8 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     clGetDeviceInfo(device, CL_DEVICE_SINGLE_FP_CONFIG, sizeof fp, &fp, NULL);
     ctx->correct_div_sqrt = (fp & CL_FP_CORRECTLY_ROUNDED_DIVIDE_SQRT) != 0;
     /* The row gather's lanes: as many as the device's float vectors hold,
-     * 4, 8 or 16 (on AVX-512, 16 lanes: r=1 gather 1.64-1.76 ms against
-     * 2.16-2.58 with 8 at 262,144; data/bench/NOTES.md). */
+     * 4, 8 or 16 (on AVX-512, 16 lanes: r=1 gather 1.64-1.88 ms against
+     * 2.12-2.59 with 8 at 262,144; data/bench/NOTES.md). */
     cl_uint native = 0;
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, sizeof native,
                                    &native, NULL));

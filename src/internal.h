@@ -68,6 +68,9 @@ typedef struct ngridi_kernels {
      * variant, which sizes its lane kernels' launches. */
     uint32_t lane_width;
 } ngridi_kernels;
+/* How many cl_kernel members come before lane_width (program.c checks its
+ * table against it at compile time). */
+#define NGRIDI_KERNEL_COUNT 25
 
 /* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
 typedef struct ngridi_grid {
@@ -337,7 +340,8 @@ void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);
 /* Pretends the device has only `bytes` of global memory (0 restores the
  * real size), so tests can reach NGRID_ERR_OUT_OF_MEMORY. */
 void ngridi_context_set_memory_limit(ngrid_context *ctx, uint64_t bytes);
-/* Sets the row gather's lanes (4 or 8) for sims created from now on. */
+/* Sets the context's lane width (4, 8 or 16): kernel variants selected from
+ * now on are built with it (the uniform grid's at most 8). */
 void ngridi_context_set_row_width(ngrid_context *ctx, uint32_t width);
 
 #endif /* NGRID_INTERNAL_H */

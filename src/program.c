@@ -80,7 +80,7 @@ static int load_sources(ngrid_context *ctx, char **out) {
 static void release_kernels(ngridi_kernels *k) {
     /* ngridi_kernels holds cl_kernel members up to lane_width. */
     cl_kernel *all = (cl_kernel *)k;
-    for (size_t i = 0; i < offsetof(ngridi_kernels, lane_width) / sizeof(cl_kernel); i++)
+    for (size_t i = 0; i < NGRIDI_KERNEL_COUNT; i++)
         if (all[i]) clReleaseKernel(all[i]);
 }
 
@@ -124,6 +124,13 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_pack", &k->pack},
                  {"ngrid_gather_rows", &k->gather_rows},
                  {"ngrid_integrate", &k->integrate}};
+    /* Every kernel member of ngridi_kernels, and only those, is in the table. */
+    typedef char table_covers_every_kernel[sizeof table / sizeof table[0] == NGRIDI_KERNEL_COUNT &&
+                                                   offsetof(ngridi_kernels, lane_width) ==
+                                                       NGRIDI_KERNEL_COUNT * sizeof(cl_kernel)
+                                               ? 1
+                                               : -1];
+    (void)sizeof(table_covers_every_kernel);
     for (size_t i = 0; i < sizeof table / sizeof table[0]; i++) {
         int status = create_kernel(ctx, program, table[i].name, table[i].slot);
         if (status != NGRID_OK) return status;
@@ -171,7 +178,8 @@ static int build_program(ngrid_context *ctx, const char *options, ngridi_program
 int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_width,
                        const ngridi_kernels **out) {
     for (int i = 0; i < ctx->program_count; i++) {
-        if (strcmp(ctx->programs[i].options, options) == 0) {
+        if (strcmp(ctx->programs[i].options, options) == 0 &&
+            ctx->programs[i].kernels.lane_width == lane_width) {
             *out = &ctx->programs[i].kernels;
             return NGRID_OK;
         }

@@ -393,8 +393,12 @@ static void test_gather_paths_agree(void **state) {
     /* The row kernel (a vector lane per cell, CPUs) and the per-cell kernel
      * execute the same arithmetic in the same order: the same bits, on rows
      * that are not a multiple of the vector width, with coincident pairs,
-     * specialized or not, with 16, 8 and 4 lanes. */
-    ngrid_context *ctx = ngt_ctx(state);
+     * specialized or not, with 16, 8 and 4 lanes at every unrolled radius.
+     * A context of its own: these variants would crowd the shared cache. */
+    (void)state;
+    ngrid_context *ctx = NULL;
+    if (ngrid_context_create(NULL, &ctx) != NGRID_OK)
+        fail_msg("ngrid_context_create: %s", ngrid_context_errmsg(ctx));
     for (int lattice = 0; lattice < 4; lattice++) {
         /* 3D 16x16x16 and 8x4x4, 2D 32x32 and 8x8: rows shorter than a vector too. */
         const uint32_t dims = lattice < 2 ? 3 : 2;
@@ -411,18 +415,21 @@ static void test_gather_paths_agree(void **state) {
         uint32_t *rows_counts = ngt_alloc(sizeof(uint32_t) * n),
                  *cell_counts = ngt_alloc(sizeof(uint32_t) * n);
         const uint32_t device_width = ctx->row_width;
-        for (uint32_t r = 1; r <= 3; r++) {
-            /* Every lane count the library picks from (per device): 16, 8, 4. */
-            ngridi_context_set_row_width(ctx, 16u >> (r - 1));
+        for (uint32_t width = 4; width <= 16; width *= 2) {
+            /* Every lane count the library picks from (per device). */
+            ngridi_context_set_row_width(ctx, width);
+            for (uint32_t r = 1; r <= 3; r++)
             for (int specialize = 0; specialize <= 1; specialize++) {
+                if (!specialize && r != 2) continue; /* generic: r is a run-time value */
                 run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_ROWS, pos, vel,
                                 rows, rows_counts);
                 run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_CELLS, pos, vel,
                                 per_cell, cell_counts);
                 if (memcmp(rows, per_cell, sizeof(float) * 4 * cells) != 0 ||
                     memcmp(rows_counts, cell_counts, sizeof(uint32_t) * n) != 0)
-                    fail_msg("dims %u r=%u specialize=%d: row and per-cell gathers differ",
-                             (unsigned)dims, (unsigned)r, specialize);
+                    fail_msg("dims %u r=%u %u lanes specialize=%d: row and per-cell gathers "
+                             "differ",
+                             (unsigned)dims, (unsigned)r, (unsigned)width, specialize);
                 assert_true(ngt_sum_counts(rows_counts, n) > 0);
             }
         }
@@ -434,6 +441,7 @@ static void test_gather_paths_agree(void **state) {
         free(rows_counts);
         free(cell_counts);
     }
+    ngrid_context_destroy(ctx);
 }
 
 /* What `steps` uniform-grid steps from (pos, vel) end with, through one
@@ -450,6 +458,8 @@ static void run_collide_path(ngrid_context *ctx, uint32_t n, uint32_t dims, int 
     ngrid_sim *sim =
         path_sim(ctx, n, dims, NGRID_METHOD_UNIFORM_GRID, 2, specialize, path, pos, vel);
     assert_int_equal(ngridi_uses_lane_kernels(sim), path == NGRIDI_GATHER_PATH_ROWS);
+    /* The uniform grid's variants run at most 8 lanes (ngridi_lane_width). */
+    assert_int_equal(sim->kernels->lane_width, ctx->row_width > 8 ? 8 : ctx->row_width);
     NGT_OK(ctx, ngrid_sim_step(sim, steps));
     NGT_OK(ctx, ngrid_sim_read_state(sim, out->pos, out->vel, n));
     NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, out->counts, n));
@@ -470,7 +480,8 @@ static void collide_run_free(collide_run *r) {
 }
 
 /* n particles, the first `crowd` within R of one point, particles 1 and 2
- * coincident: both collide kernels, 1 and 12 steps, 4 and 8 lanes,
+ * coincident: both collide kernels, 1 and 12 steps, 4, 8 and 16 lanes (16 runs
+ * as 8: the variant's width is asserted),
  * specialized (and generic at the device's width). */
 static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, uint32_t crowd) {
     const uint32_t device_width = ctx->row_width;
@@ -483,7 +494,7 @@ static void check_collide_paths(ngrid_context *ctx, uint32_t n, uint32_t dims, u
     float *pos = ngt_alloc(sizeof(float) * values), *vel = ngt_alloc(sizeof(float) * values);
     path_state(n, dims, radius, 29 + dims, 9, crowd, pos, vel);
     collide_run lanes = collide_run_alloc(n, dims), records = collide_run_alloc(n, dims);
-    for (uint32_t width = 4; width <= 8; width += 4) {
+    for (uint32_t width = 4; width <= 16; width *= 2) {
         ngridi_context_set_row_width(ctx, width);
         for (int specialize = 0; specialize <= 1; specialize++) {
             if (!specialize && width != device_lanes) continue; /* generic: one width */
@@ -531,6 +542,42 @@ static void test_collide_paths_agree(void **state) {
         check_collide_paths(ctx, 5, dims, 5);
         check_collide_paths(ctx, 3, dims, 3);
     }
+}
+
+static void test_metric_probe_widths(void **state) {
+    /* A neighborhood-grid sim measures against the uniform grid's kernels of
+     * its own variant, which on a 16-lane device run 16 lanes: every width
+     * must measure the same values. */
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t device_width = ctx->row_width, n = 2001, dims = 3;
+    static const int metrics[] = {NGRID_METRIC_CONTACT_RECALL, NGRID_METRIC_FORCE_ERROR,
+                                  NGRID_METRIC_MAX_PENETRATION};
+    ngrid_sim *probe = ngt_sim_create(ctx, n, dims);
+    const float radius = ngt_radius(probe);
+    ngrid_sim_destroy(probe);
+    float *pos = ngt_alloc(sizeof(float) * n * dims), *vel = ngt_alloc(sizeof(float) * n * dims);
+    path_state(n, dims, radius, 41, 3, 40, pos, vel);
+    double first[3] = {0.0, 0.0, 0.0};
+    for (uint32_t width = 4; width <= 16; width *= 2) {
+        ngridi_context_set_row_width(ctx, width);
+        ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+        assert_int_equal(sim->kernels->lane_width, width);
+        NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+        NGT_OK(ctx, ngrid_sim_step(sim, 2));
+        for (int m = 0; m < 3; m++) {
+            double value = NAN;
+            NGT_OK(ctx, ngrid_sim_measure(sim, metrics[m], &value));
+            if (width == 4) first[m] = value;
+            if (!(value == first[m]) || !isfinite(value))
+                fail_msg("metric %d: %.17g with %u lanes, %.17g with 4", metrics[m], value,
+                         (unsigned)width, first[m]);
+        }
+        ngrid_sim_destroy(sim);
+    }
+    if (!(first[2] > 0.0)) fail_msg("no overlap: the penetration compared nothing");
+    ngridi_context_set_row_width(ctx, device_width);
+    free(pos);
+    free(vel);
 }
 
 static void test_counts_even_paper(void **state) {
@@ -593,6 +640,7 @@ int main(void) {
         cmocka_unit_test(test_gather_full_window),
         cmocka_unit_test(test_gather_paths_agree),
         cmocka_unit_test(test_collide_paths_agree),
+        cmocka_unit_test(test_metric_probe_widths),
         cmocka_unit_test(test_counts_even_paper),
         cmocka_unit_test(test_wide_window_large_lattice),
     };
