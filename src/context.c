@@ -233,6 +233,12 @@ static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_NATIVE_VECTOR_WIDTH_FLOAT, sizeof native,
                                    &native, NULL));
     ctx->row_width = native >= 16 ? 16 : native >= 8 ? 8 : 4;
+    /* NGRID_LANE_WIDTH (4, 8 or 16; anything else is ignored) overrides it:
+     * to compare widths, or so that a kernel cache warmed outside valgrind,
+     * which hides AVX-512, also serves a run under it. */
+    const char *forced = getenv("NGRID_LANE_WIDTH");
+    if (forced && (!strcmp(forced, "4") || !strcmp(forced, "8") || !strcmp(forced, "16")))
+        ctx->row_width = (uint32_t)atoi(forced);
     cl_context_properties props[] = {CL_CONTEXT_PLATFORM, (cl_context_properties)platform, 0};
     ctx->cl = clCreateContext(props, 1, &device, NULL, NULL, &err);
     NGRIDI_CL(ctx, err);

@@ -137,7 +137,9 @@ ngrid_add_suite(test_determinism ngrid determinism)
 # (POCL_KERNELLIB_NAME=sse41, target "penryn"): under valgrind it sees a
 # Haswell CPU and LLVM's AVX code uses an encoding valgrind 3.19 cannot run
 # (SIGILL in a kernel). A native run of test_api first fills PoCL's kernel
-# cache for that target, which compiling under valgrind would take minutes.
+# cache for that target, which compiling under valgrind would take minutes;
+# both runs use 8 vector lanes (NGRID_LANE_WIDTH=8): natively PoCL reports
+# AVX-512's 16, under valgrind 8, and different widths are different kernels.
 # Not in the sanitizer builds (valgrind and ASan exclude each other). CI
 # (-Werror) registers it regardless, so a missing valgrind fails there
 # (tools/setup.sh installs it).
@@ -155,7 +157,8 @@ if(NOT NGRID_SANITIZE AND NOT NGRID_FUZZ)
                          --suppressions=${CMAKE_CURRENT_SOURCE_DIR}/valgrind.supp
                          $<TARGET_FILE:test_api>)
         set_tests_properties(test_api_valgrind_kcache test_api_valgrind PROPERTIES
-                             LABELS "valgrind;device" ENVIRONMENT "POCL_KERNELLIB_NAME=sse41")
+                             LABELS "valgrind;device"
+                             ENVIRONMENT "POCL_KERNELLIB_NAME=sse41;NGRID_LANE_WIDTH=8")
         set_tests_properties(test_api_valgrind_kcache PROPERTIES
                              FIXTURES_SETUP ngrid_valgrind_kcache TIMEOUT 600)
         set_tests_properties(test_api_valgrind PROPERTIES
