@@ -185,7 +185,7 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
 /* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
 #if NG_ROW_WIDTH == 16 /* metrics of a neighborhood-grid variant (its UG runs 8) */
 #define LANES_OF(a, c)                                                                             \
-    (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c, a[8].c, a[9].c,          \
+    (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c, a[8].c, a[9].c,         \
            a[10].c, a[11].c, a[12].c, a[13].c, a[14].c, a[15].c)
 #define LANES_U(a)                                                                                 \
     (ROWU)(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13], \

@@ -163,8 +163,8 @@ inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, fl
  * plain explicit one. */
 inline float contact_inertia(float contacts, ngrid_physics P) {
     float dt = P.time_step;
-    float s = contacts * ((P.spring + fabs(P.attraction)) * dt * dt +
-                          2.0f * (P.damping + P.shear) * dt);
+    float s =
+        contacts * ((P.spring + fabs(P.attraction)) * dt * dt + 2.0f * (P.damping + P.shear) * dt);
     return fmax(1.0f, s / 1.9f);
 }
 

@@ -37,8 +37,7 @@ uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
     snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d",
-             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD,
-             NGRIDI_ROW_MAX_RADIUS);
+             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS);
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */

@@ -354,8 +354,8 @@ static ngrid_sim *path_sim(ngrid_context *ctx, uint32_t n, uint32_t dims, int me
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_ATTRACTION, specialize ? 0.0 : 0.01));
     /* A physical integrator: its stiffness guard reads the contact count
      * each kernel writes beside its sums (cl/physics.cl). */
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_INTEGRATOR,
-                                      NGRID_INTEGRATOR_SYMPLECTIC_EULER));
+    NGT_OK(ctx,
+           ngrid_sim_set_param_i(sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_SYMPLECTIC_EULER));
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
     return sim;
 }
@@ -418,19 +418,20 @@ static void test_gather_paths_agree(void **state) {
         for (uint32_t width = 4; width <= 16; width *= 2) {
             /* Every lane count the library picks from (per device). */
             ngridi_context_set_row_width(ctx, width);
-            for (uint32_t r = 1; r <= 3; r++)
-            for (int specialize = 0; specialize <= 1; specialize++) {
-                if (!specialize && r != 2) continue; /* generic: r is a run-time value */
-                run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_ROWS, pos, vel,
-                                rows, rows_counts);
-                run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_CELLS, pos, vel,
-                                per_cell, cell_counts);
-                if (memcmp(rows, per_cell, sizeof(float) * 4 * cells) != 0 ||
-                    memcmp(rows_counts, cell_counts, sizeof(uint32_t) * n) != 0)
-                    fail_msg("dims %u r=%u %u lanes specialize=%d: row and per-cell gathers "
-                             "differ",
-                             (unsigned)dims, (unsigned)r, (unsigned)width, specialize);
-                assert_true(ngt_sum_counts(rows_counts, n) > 0);
+            for (uint32_t r = 1; r <= 3; r++) {
+                for (int specialize = 0; specialize <= 1; specialize++) {
+                    if (!specialize && r != 2) continue; /* generic: r is a run-time value */
+                    run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_ROWS, pos, vel,
+                                    rows, rows_counts);
+                    run_gather_path(ctx, n, dims, r, specialize, NGRIDI_GATHER_PATH_CELLS, pos, vel,
+                                    per_cell, cell_counts);
+                    if (memcmp(rows, per_cell, sizeof(float) * 4 * cells) != 0 ||
+                        memcmp(rows_counts, cell_counts, sizeof(uint32_t) * n) != 0)
+                        fail_msg("dims %u r=%u %u lanes specialize=%d: row and per-cell gathers "
+                                 "differ",
+                                 (unsigned)dims, (unsigned)r, (unsigned)width, specialize);
+                    assert_true(ngt_sum_counts(rows_counts, n) > 0);
+                }
             }
         }
         ngridi_context_set_row_width(ctx, device_width);

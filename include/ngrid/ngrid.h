@@ -124,9 +124,9 @@ typedef struct ngrid_sim ngrid_sim;
  *   SHEAR)*dt), and m = max(1, s/1.9). m > s/2 keeps the explicit step
  *   stable by Gershgorin's bound for overlaps below R, whatever the
  *   arrangement of contacts; below s = 1.9 the step is the plain one, so
- *   as dt shrinks m becomes 1, and the rest state is unchanged. VERLET is leapfrog: the stored velocity is the
- *   half-step one, and the first step after a scene load or state write
- *   kicks by dt/2.
+ *   as dt shrinks m becomes 1, and the rest state is unchanged.
+ *   VERLET is leapfrog: the stored velocity is the half-step one, and the
+ *   first step after a scene load or state write kicks by dt/2.
  * So EULER with parameters s at time step dt is the physical form with
  * s/dt: SPRING_physical = SPRING_euler/dt, likewise DAMPING, SHEAR and
  * ATTRACTION. Walls clamp and reflect (BOUNDARY_DAMPING) for all three. */
