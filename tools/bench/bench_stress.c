@@ -299,29 +299,47 @@ static double relative_change(double e0, double e1) {
     return (e1 - e0) / fabs(e0);
 }
 
-/* Called before each step when set (the run then steps one at a time). */
-typedef int (*step_fn)(ngrid_sim *sim, int step, int steps, void *user, char *what, size_t cap);
+/* What a run does besides stepping and sampling (any member may be NULL). */
+struct run_hooks {
+    /* Before each step (the run then steps one at a time). */
+    int (*per_step)(ngrid_sim *sim, int step, int steps, void *user, char *what, size_t cap);
+    /* After each sample, with its index (0 at step 0). */
+    int (*per_sample)(ngrid_sim *sim, int sample, void *user, char *what, size_t cap);
+    void *user;
+};
 
 struct stress;
 
 /* Steps sim `steps` times, sampling at 0, every `every` steps and at the
- * end; stops early when the criteria say so or a sample is non-finite. */
+ * end; stops early when the criteria say so or a sample is non-finite.
+ * hooks may be NULL. */
 static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
-                       step_fn per_step, void *user, struct watch *w, char *what, size_t cap);
+                       const struct run_hooks *hooks, struct watch *w, char *what, size_t cap);
+
+/* take_sample, watch_add and the per-sample hook. */
+static int watch_sample(ngrid_sim *sim, int step, const struct criteria *c,
+                        const struct run_hooks *hooks, struct sample *x, struct watch *w,
+                        char *what, size_t cap) {
+    int status = take_sample(sim, x, what, cap);
+    if (status != NGRID_OK) return status;
+    watch_add(w, x, step, c);
+    if (hooks && hooks->per_sample)
+        status = hooks->per_sample(sim, w->samples - 1, hooks->user, what, cap);
+    return status;
+}
 
 static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
-                       step_fn per_step, void *user, struct watch *w, char *what, size_t cap) {
+                       const struct run_hooks *hooks, struct watch *w, char *what, size_t cap) {
     const int every = st->opt->sample_every;
     struct sample x;
     int done = 0, status;
     memset(w, 0, sizeof(*w));
-    status = take_sample(sim, &x, what, cap);
-    if (status == NGRID_OK) watch_add(w, &x, 0, c);
+    status = watch_sample(sim, 0, c, hooks, &x, w, what, cap);
     while (status == NGRID_OK && done < steps) {
         int chunk = steps - done < every ? steps - done : every, k;
-        if (per_step) {
+        if (hooks && hooks->per_step) {
             for (k = 0; k < chunk && status == NGRID_OK; k++) {
-                status = per_step(sim, done + k, steps, user, what, cap);
+                status = hooks->per_step(sim, done + k, steps, hooks->user, what, cap);
                 if (status == NGRID_OK) {
                     status = ngrid_sim_step(sim, 1);
                     if (status != NGRID_OK) snprintf(what, cap, "ngrid_sim_step");
@@ -336,9 +354,8 @@ static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struc
             if (status != NGRID_OK) snprintf(what, cap, "ngrid_sim_finish");
         }
         done += chunk;
-        if (status == NGRID_OK) status = take_sample(sim, &x, what, cap);
+        if (status == NGRID_OK) status = watch_sample(sim, done, c, hooks, &x, w, what, cap);
         if (status != NGRID_OK) break;
-        watch_add(w, &x, done, c);
         bench_progress_tick(&st->s.progress, done, steps);
         if (x.nonfinite > 0 || (w->failed && c->stop_on_fail)) break;
     }
@@ -489,7 +506,7 @@ static void long_run(struct stress *st, int integrator, int dims) {
     stress_label(label, sizeof(label), SC_LONG_RUN, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)st->opt->long_steps * n);
     if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    status = run_watched(st, sim, st->opt->long_steps, &c, NULL, NULL, &w, what, sizeof(what));
+    status = run_watched(st, sim, st->opt->long_steps, &c, NULL, &w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
@@ -532,7 +549,7 @@ static int sweep_trial(struct stress *st, int integrator, int dims, double dt, c
     *cfg_out = cfg;
     status = bench_sim_open(&st->s, &cfg, &sim, what, sizeof(what));
     if (status == NGRID_OK)
-        status = run_watched(st, sim, st->opt->sweep_steps, &c, NULL, NULL, w, what, sizeof(what));
+        status = run_watched(st, sim, st->opt->sweep_steps, &c, NULL, w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, cfg.method, label, status, what);
         return status;
@@ -704,6 +721,7 @@ static void compression(struct stress *st, int integrator, int dims) {
     struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
     struct shrink box;
+    struct run_hooks hooks = {NULL, NULL, NULL};
     struct watch w;
     struct stress_row r;
     ngrid_sim *sim;
@@ -719,7 +737,9 @@ static void compression(struct stress *st, int integrator, int dims) {
     if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
     box.lo0 = su.box_min;
     box.hi0 = su.box_max;
-    status = run_watched(st, sim, COMPRESSION_STEPS, &c, shrink_box, &box, &w, what, sizeof(what));
+    hooks.per_step = shrink_box;
+    hooks.user = &box;
+    status = run_watched(st, sim, COMPRESSION_STEPS, &c, &hooks, &w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
@@ -758,7 +778,7 @@ static void injection(struct stress *st, int integrator, int dims) {
     stress_label(label, sizeof(label), SC_INJECTION, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)INJECTION_STEPS * n);
     if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    status = run_watched(st, sim, INJECTION_STEPS, &c, NULL, NULL, &w, what, sizeof(what));
+    status = run_watched(st, sim, INJECTION_STEPS, &c, NULL, &w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, cfg.method, label, status, what);
         return;
@@ -778,35 +798,12 @@ static void injection(struct stress *st, int integrator, int dims) {
     stress_row_done(st, &r);
 }
 
-/* One dam run on the neighborhood grid: the contact recall at every sample
- * into recall[] (DAM_STEPS / sample_every + 2 entries), the watch of its
- * samples into *w. Returns the status (what says which call failed). */
-static int dam_run(struct stress *st, ngrid_sim *sim, double *recall, struct watch *w, char *what,
-                   size_t cap) {
-    const struct criteria c = {0.0, 0, 0};
-    struct sample x;
-    int status = NGRID_OK, done = 0, k = 0;
-    memset(w, 0, sizeof(*w));
-    for (;;) {
-        status = ngrid_sim_measure(sim, NGRID_METRIC_CONTACT_RECALL, &recall[k++]);
-        if (status != NGRID_OK) snprintf(what, cap, "measuring contact_recall");
-        if (status == NGRID_OK) status = take_sample(sim, &x, what, cap);
-        if (status != NGRID_OK) return status;
-        watch_add(w, &x, done, &c);
-        bench_progress_tick(&st->s.progress, done, DAM_STEPS);
-        if (done >= DAM_STEPS || x.nonfinite > 0) return NGRID_OK;
-        {
-            int chunk =
-                DAM_STEPS - done < st->opt->sample_every ? DAM_STEPS - done : st->opt->sample_every;
-            status = ngrid_sim_step(sim, (uint32_t)chunk);
-            if (status == NGRID_OK) status = ngrid_sim_finish(sim);
-            if (status != NGRID_OK) {
-                snprintf(what, cap, "ngrid_sim_step");
-                return status;
-            }
-            done += chunk;
-        }
-    }
+/* The dam's per-sample hook: the contact recall into recall[sample]. */
+static int record_recall(ngrid_sim *sim, int sample, void *user, char *what, size_t cap) {
+    double *recall = user;
+    int status = ngrid_sim_measure(sim, NGRID_METRIC_CONTACT_RECALL, &recall[sample]);
+    if (status != NGRID_OK) snprintf(what, cap, "measuring contact_recall");
+    return status;
 }
 
 /* Opens and runs the dam with the given sort (and passes). Returns the
@@ -814,6 +811,8 @@ static int dam_run(struct stress *st, ngrid_sim *sim, double *recall, struct wat
 static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int passes,
                       const char *label, double *recall, struct watch *w, bench_config *cfg_out) {
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_DAM, st->opt->particles);
+    const struct criteria c = {0.0, 0, 0};
+    const struct run_hooks hooks = {NULL, record_recall, recall};
     struct stress_setup su;
     struct stress_hook hu;
     ngrid_sim *sim = NULL;
@@ -828,7 +827,7 @@ static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int
     *cfg_out = cfg;
     status = stress_open_run(st, &cfg, &su, &hu, label, &sim);
     if (status != NGRID_OK) return status;
-    status = dam_run(st, sim, recall, w, what, sizeof(what));
+    status = run_watched(st, sim, DAM_STEPS, &c, &hooks, w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
         return status;
@@ -879,18 +878,17 @@ static void dam(struct stress *st, int integrator, int dims) {
     stress_row_init(&r, stress_scenario_names[SC_DAM], integrator, dims, n, &cfg);
     row_from_watch(&r, &w);
     r.time_step = 0.5;
-    sound = !w.failed && w.steps_run == DAM_STEPS && !full_w.failed &&
-            full_w.steps_run == DAM_STEPS;
+    sound =
+        !w.failed && w.steps_run == DAM_STEPS && !full_w.failed && full_w.steps_run == DAM_STEPS;
     r.pass = sound && full[worst] - inc[worst] <= DAM_RECALL_TOLERANCE;
     /* When only the recall falls behind: how many passes would keep up (not
      * judged: the row is about --passes). A failed extra run ends the search
      * and is said; the row stands. */
-    for (passes = 2 * st->opt->passes; sound && !r.pass && passes <= DAM_MAX_PASSES;
-         passes *= 2) {
+    for (passes = 2 * st->opt->passes; sound && !r.pass && passes <= DAM_MAX_PASSES; passes *= 2) {
         struct watch more;
         int k;
-        if (dam_sorted(st, integrator, dims, NGRID_SORT_INCREMENTAL, passes, label, more_inc,
-                       &more, &ignored) != NGRID_OK)
+        if (dam_sorted(st, integrator, dims, NGRID_SORT_INCREMENTAL, passes, label, more_inc, &more,
+                       &ignored) != NGRID_OK)
             break;
         tried = passes;
         if (more.failed || more.steps_run != DAM_STEPS) continue;
