@@ -15,7 +15,7 @@
 #define DEFAULT_STRESS_PARTICLES 4096u
 #define DEFAULT_LONG_STEPS 100000
 #define DEFAULT_SWEEP_STEPS 2000
-#define DEFAULT_SAMPLE_EVERY 50
+#define DEFAULT_SAMPLE_EVERY 1
 #define DEFAULT_ROOFLINE_STEPS 10
 #define DEFAULT_ROOFLINE_WARMUP 2
 #define DEFAULT_ROOFLINE_MIB 64
@@ -529,8 +529,9 @@ void bench_print_help(void) {
            "                      (dam_incremental's incremental sort uses --passes)\n"
            "  --long-steps N      long_run steps (default %d, as the stability issue asks)\n"
            "  --sweep-steps N     steps per dt_sweep trial (default %d)\n"
-           "  --sample-every N    steps between samples of the metrics (default %d; the issue\n"
-           "                      asks energy every 500: sampling more often is stricter)\n"
+           "  --sample-every N    steps between samples of the metrics (default %d: every\n"
+           "                      criterion at every step; a larger N runs faster but can\n"
+           "                      miss a peak between samples)\n"
            "  --scenarios A,B     run only these scenarios (default all)\n"
            "  Columns: scenario,integrator,dims,particles,steps,time_step,result,nonfinite,\n"
            "  escaped,max_penetration,energy_drift,detail, then method,radius_cells,sort,passes.\n"

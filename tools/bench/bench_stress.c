@@ -579,6 +579,23 @@ static int logged_trial(struct stress *st, int integrator, int dims, double dt, 
     return outcome;
 }
 
+/* Where the sweep is: its grid index and how many bisections it has done. */
+struct sweep_cursor {
+    int grid, refined;
+};
+
+/* The sweep's next dt, given the largest stable and the smallest unstable dt
+ * so far (0: none yet): the geometric grid up to the first failure, then
+ * DT_REFINE bisections of the bracket; 0 when done. */
+static double next_sweep_dt(struct sweep_cursor *at, double best, double unstable) {
+    if (unstable == 0.0) {
+        double dt = DT_FIRST * pow(DT_RATIO, ++at->grid);
+        return dt <= DT_LAST * 1.0001 ? dt : 0.0;
+    }
+    if (best == 0.0 || at->refined++ >= DT_REFINE) return 0.0;
+    return sqrt(best * unstable);
+}
+
 static void dt_sweep(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     struct watch w, best_w;
@@ -586,33 +603,24 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     struct sweep_log log = {"", ""};
     bench_config cfg;
     char label[96];
-    double dt, best = 0.0, unstable = 0.0;
-    int k, outcome = 0;
+    double dt, best = 0.0, unstable = 0.0, floor_penetration = -1.0;
+    struct sweep_cursor at = {0, 0};
+    int outcome;
     size_t used;
 
     stress_label(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
     bench_progress_row(&st->s.progress, label, (8.0 + DT_REFINE) * st->opt->sweep_steps * n);
     memset(&best_w, 0, sizeof(best_w));
-    for (k = 0, dt = DT_FIRST; dt <= DT_LAST * 1.0001; k++, dt = DT_FIRST * pow(DT_RATIO, k)) {
+    for (dt = DT_FIRST; dt > 0.0; dt = next_sweep_dt(&at, best, unstable)) {
         outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
         if (outcome < 0) return;
+        if (dt == DT_FIRST) floor_penetration = w.max_penetration;
         if (outcome != 0) {
             unstable = dt;
-            break;
+        } else {
+            best = dt;
+            best_w = w;
         }
-        best = dt;
-        best_w = w;
-    }
-    for (k = 0; k < DT_REFINE && best > 0 && unstable > 0; k++) {
-        dt = sqrt(best * unstable);
-        outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
-        if (outcome < 0) return;
-        if (outcome != 0) {
-            unstable = dt;
-            continue;
-        }
-        best = dt;
-        best_w = w;
     }
     stress_row_init(&r, stress_scenario_names[SC_DT_SWEEP], integrator, dims, n, &cfg);
     if (best > 0) row_from_watch(&r, &best_w); /* the metrics of the largest stable dt */
@@ -628,6 +636,12 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     if (log.smallest_fail[0] && used < sizeof(r.detail))
         used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; smallest unstable %s",
                                  log.smallest_fail);
+    /* The smallest dt is close to the dt -> 0 limit: what penetration the
+     * physics itself reaches, which the criterion's 1 R must leave room for. */
+    if (floor_penetration >= 0 && used < sizeof(r.detail))
+        used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used,
+                                 "; penetration at dt %g (the physics' own): %.3g R", DT_FIRST,
+                                 floor_penetration);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
                  best / st->euler_dt[dims]);
