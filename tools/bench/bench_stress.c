@@ -486,35 +486,58 @@ void stress_label(char *buf, size_t cap, int scenario, int integrator, int dims)
              integrator ? bench_integrator_name(integrator) : "-", dims);
 }
 
+/* Opens the run's sim with the set-up su and watches it for `steps` steps
+ * under c (and hooks); the sim is destroyed either way. On failure the run
+ * is reported as not produced and its status returned. */
+static int watched_run(struct stress *st, bench_config *cfg, struct stress_setup *su,
+                       const char *label, int steps, const struct criteria *c,
+                       const struct run_hooks *hooks, struct watch *w) {
+    struct stress_hook hu;
+    ngrid_sim *sim;
+    char what[128] = "";
+    int status = stress_open_run(st, cfg, su, &hu, label, &sim);
+    cfg->prepare = NULL; /* hu ends here */
+    cfg->hook_user = NULL;
+    if (status != NGRID_OK) return status;
+    status = run_watched(st, sim, steps, c, hooks, w, what, sizeof(what));
+    if (status != NGRID_OK) {
+        stress_run_failed(st, sim, cfg->method, label, status, what);
+        return status;
+    }
+    ngrid_sim_destroy(sim);
+    return NGRID_OK;
+}
+
+/* The row of a watched run of `steps` steps at time step dt: it passes when
+ * no criterion failed and every step ran. */
+static void watched_row(struct stress_row *r, int scenario, int integrator, int dims,
+                        uint32_t particles, const bench_config *cfg, const struct watch *w,
+                        double dt, int steps) {
+    stress_row_init(r, stress_scenario_names[scenario], integrator, dims, particles, cfg);
+    row_from_watch(r, w);
+    r->time_step = dt;
+    r->pass = !w->failed && w->steps_run == steps;
+}
+
 /* ---- The physics scenarios --------------------------------------------- */
 
 static void long_run(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
+    const int steps = st->opt->long_steps;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
     struct stress_setup su;
-    struct stress_hook hu;
     struct criteria c = {LONG_MAX_PENETRATION, 1, 0};
     struct watch w;
     struct stress_row r;
-    ngrid_sim *sim;
-    char label[96], what[128] = "";
-    int status;
+    char label[96];
 
     memset(&su, 0, sizeof(su));
     su.integrator = integrator;
     su.dt = 0.5;
     stress_label(label, sizeof(label), SC_LONG_RUN, integrator, dims);
-    bench_progress_row(&st->s.progress, label, (double)st->opt->long_steps * n);
-    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    status = run_watched(st, sim, st->opt->long_steps, &c, NULL, &w, what, sizeof(what));
-    if (status != NGRID_OK) {
-        stress_run_failed(st, sim, cfg.method, label, status, what);
-        return;
-    }
-    stress_row_init(&r, stress_scenario_names[SC_LONG_RUN], integrator, dims, n, &cfg);
-    row_from_watch(&r, &w);
-    r.time_step = su.dt;
-    r.pass = !w.failed && w.steps_run == st->opt->long_steps;
+    bench_progress_row(&st->s.progress, label, (double)steps * n);
+    if (watched_run(st, &cfg, &su, label, steps, &c, NULL, &w) != NGRID_OK) return;
+    watched_row(&r, SC_LONG_RUN, integrator, dims, n, &cfg, &w, su.dt, steps);
     snprintf(r.detail, sizeof(r.detail),
              "%s%spaper scene; max penetration %.3g R at step %d (limit < %g R); energy max "
              "%+.3g%% of |E0| at step %d (limit +%g%%), end %+.3g%%; sampled every %d steps",
@@ -522,7 +545,6 @@ static void long_run(struct stress *st, int integrator, int dims) {
              w.max_penetration_step, LONG_MAX_PENETRATION,
              100.0 * relative_change(w.first.energy, w.max_energy), w.max_energy_step,
              100.0 * LONG_ENERGY_RISE, 100.0 * r.drift, st->opt->sample_every);
-    ngrid_sim_destroy(sim);
     stress_row_done(st, &r);
 }
 
@@ -530,32 +552,18 @@ static void long_run(struct stress *st, int integrator, int dims) {
 static int sweep_trial(struct stress *st, int integrator, int dims, double dt, const char *label,
                        struct watch *w, bench_config *cfg_out) {
     const uint32_t n = st->opt->particles;
+    const int steps = st->opt->sweep_steps;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
     struct stress_setup su;
-    struct stress_hook hu;
     struct criteria c = {STABLE_MAX_PENETRATION, 0, 1};
-    ngrid_sim *sim;
-    char what[128] = "";
     int status;
     memset(&su, 0, sizeof(su));
     su.integrator = integrator;
     su.dt = dt;
-    hu.su = &su;
-    hu.particles = n;
-    hu.dims = dims;
-    hu.seed = cfg.seed;
-    cfg.prepare = prepare;
-    cfg.hook_user = &hu;
+    status = watched_run(st, &cfg, &su, label, steps, &c, NULL, w);
     *cfg_out = cfg;
-    status = bench_sim_open(&st->s, &cfg, &sim, what, sizeof(what));
-    if (status == NGRID_OK)
-        status = run_watched(st, sim, st->opt->sweep_steps, &c, NULL, w, what, sizeof(what));
-    if (status != NGRID_OK) {
-        stress_run_failed(st, sim, cfg.method, label, status, what);
-        return status;
-    }
-    ngrid_sim_destroy(sim);
-    return w->failed || w->steps_run < st->opt->sweep_steps ? 1 : 0;
+    if (status != NGRID_OK) return status;
+    return w->failed || w->steps_run < steps ? 1 : 0;
 }
 
 /* What a sweep tried ("0.125 ok, ...") and why its smallest unstable dt
@@ -712,19 +720,15 @@ static void coincident(struct stress *st, int integrator, int dims) {
     stress_row_done(st, &r);
 }
 
-struct shrink {
-    double lo0, hi0; /* the box at the start */
-};
-
-/* The box closes linearly, symmetric about its centre, to half its width at
- * the last step. */
+/* The box closes linearly, symmetric about its centre, from the set-up's box
+ * (user: the stress_setup) to half its width at the last step. */
 static int shrink_box(ngrid_sim *sim, int step, int steps, void *user, char *what, size_t cap) {
-    const struct shrink *b = user;
+    const struct stress_setup *su = user;
     double f = 0.25 * (double)(step + 1) / (double)steps; /* of the width, per side */
-    double width = b->hi0 - b->lo0;
-    int status = set_f(sim, NGRID_PARAM_BOX_MIN, b->lo0 + f * width, "box min", what, cap);
+    double width = su->box_max - su->box_min;
+    int status = set_f(sim, NGRID_PARAM_BOX_MIN, su->box_min + f * width, "box min", what, cap);
     if (status == NGRID_OK)
-        status = set_f(sim, NGRID_PARAM_BOX_MAX, b->hi0 - f * width, "box max", what, cap);
+        status = set_f(sim, NGRID_PARAM_BOX_MAX, su->box_max - f * width, "box max", what, cap);
     return status;
 }
 
@@ -732,15 +736,11 @@ static void compression(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
     struct stress_setup su;
-    struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
-    struct shrink box;
-    struct run_hooks hooks = {NULL, NULL, NULL};
+    struct run_hooks hooks = {shrink_box, NULL, &su};
     struct watch w;
     struct stress_row r;
-    ngrid_sim *sim;
-    char label[96], what[128] = "";
-    int status;
+    char label[96];
 
     memset(&su, 0, sizeof(su));
     su.integrator = integrator;
@@ -748,28 +748,15 @@ static void compression(struct stress *st, int integrator, int dims) {
     su.fill_final_box = 1;
     stress_label(label, sizeof(label), SC_COMPRESSION, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)COMPRESSION_STEPS * n);
-    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    box.lo0 = su.box_min;
-    box.hi0 = su.box_max;
-    hooks.per_step = shrink_box;
-    hooks.user = &box;
-    status = run_watched(st, sim, COMPRESSION_STEPS, &c, &hooks, &w, what, sizeof(what));
-    if (status != NGRID_OK) {
-        stress_run_failed(st, sim, cfg.method, label, status, what);
-        return;
-    }
-    stress_row_init(&r, stress_scenario_names[SC_COMPRESSION], integrator, dims, n, &cfg);
-    row_from_watch(&r, &w);
-    r.time_step = su.dt;
-    r.pass = !w.failed && w.steps_run == COMPRESSION_STEPS;
+    if (watched_run(st, &cfg, &su, label, COMPRESSION_STEPS, &c, &hooks, &w) != NGRID_OK) return;
+    watched_row(&r, SC_COMPRESSION, integrator, dims, n, &cfg, &w, su.dt, COMPRESSION_STEPS);
     snprintf(r.detail, sizeof(r.detail),
              "%s%spaper scene with R = %.4g (its lattice just fills the final box); box [%g, %g] "
              "closed linearly to [%g, %g]; criteria 0 non-finite, 0 escaped; penetration at the "
              "end %.3g R (not judged)",
-             w.failed ? w.reason : "", w.failed ? "; " : "", su.radius_used, box.lo0, box.hi0,
-             box.lo0 + 0.25 * (box.hi0 - box.lo0), box.hi0 - 0.25 * (box.hi0 - box.lo0),
-             w.last.penetration);
-    ngrid_sim_destroy(sim);
+             w.failed ? w.reason : "", w.failed ? "; " : "", su.radius_used, su.box_min, su.box_max,
+             su.box_min + 0.25 * (su.box_max - su.box_min),
+             su.box_max - 0.25 * (su.box_max - su.box_min), w.last.penetration);
     stress_row_done(st, &r);
 }
 
@@ -777,13 +764,10 @@ static void injection(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_RANDOM, n);
     struct stress_setup su;
-    struct stress_hook hu;
     struct criteria c = {0.0, 0, 0};
     struct watch w;
     struct stress_row r;
-    ngrid_sim *sim;
-    char label[96], what[128] = "";
-    int status;
+    char label[96];
 
     memset(&su, 0, sizeof(su));
     su.integrator = integrator;
@@ -791,16 +775,8 @@ static void injection(struct stress *st, int integrator, int dims) {
     su.injection = 1;
     stress_label(label, sizeof(label), SC_INJECTION, integrator, dims);
     bench_progress_row(&st->s.progress, label, (double)INJECTION_STEPS * n);
-    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
-    status = run_watched(st, sim, INJECTION_STEPS, &c, NULL, &w, what, sizeof(what));
-    if (status != NGRID_OK) {
-        stress_run_failed(st, sim, cfg.method, label, status, what);
-        return;
-    }
-    stress_row_init(&r, stress_scenario_names[SC_INJECTION], integrator, dims, n, &cfg);
-    row_from_watch(&r, &w);
-    r.time_step = su.dt;
-    r.pass = !w.failed && w.steps_run == INJECTION_STEPS;
+    if (watched_run(st, &cfg, &su, label, INJECTION_STEPS, &c, NULL, &w) != NGRID_OK) return;
+    watched_row(&r, SC_INJECTION, integrator, dims, n, &cfg, &w, su.dt, INJECTION_STEPS);
     snprintf(r.detail, sizeof(r.detail),
              "%s%srandom scene at speed %g x 2R/dt = %.4g: even ids toward their nearest wall, "
              "odd ids toward the centre; criteria 0 non-finite, 0 escaped; max penetration "
@@ -808,7 +784,6 @@ static void injection(struct stress *st, int integrator, int dims) {
              w.failed ? w.reason : "", w.failed ? "; " : "", INJECTION_SPEED,
              INJECTION_SPEED * 2.0 * su.radius_used / su.dt, w.max_penetration,
              w.max_penetration_step);
-    ngrid_sim_destroy(sim);
     stress_row_done(st, &r);
 }
 
@@ -828,10 +803,6 @@ static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int
     const struct criteria c = {0.0, 0, 0};
     const struct run_hooks hooks = {NULL, record_recall, recall};
     struct stress_setup su;
-    struct stress_hook hu;
-    ngrid_sim *sim = NULL;
-    char what[128] = "";
-    int status;
     cfg.method = NGRID_METHOD_NEIGHBORHOOD_GRID;
     cfg.sort = sort;
     cfg.passes = passes;
@@ -839,15 +810,7 @@ static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int
     su.integrator = integrator;
     su.dt = 0.5;
     *cfg_out = cfg;
-    status = stress_open_run(st, &cfg, &su, &hu, label, &sim);
-    if (status != NGRID_OK) return status;
-    status = run_watched(st, sim, DAM_STEPS, &c, &hooks, w, what, sizeof(what));
-    if (status != NGRID_OK) {
-        stress_run_failed(st, sim, NGRID_METHOD_NEIGHBORHOOD_GRID, label, status, what);
-        return status;
-    }
-    ngrid_sim_destroy(sim);
-    return NGRID_OK;
+    return watched_run(st, &cfg, &su, label, DAM_STEPS, &c, &hooks, w);
 }
 
 /* The largest shortfall of inc[] against full[] over n samples (its index). */
