@@ -612,6 +612,7 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     bench_config cfg;
     char label[96];
     double dt, best = 0.0, unstable = 0.0, floor_penetration = -1.0;
+    int floor_steps = 0, floor_stopped = 0;
     struct sweep_cursor at = {0, 0};
     int outcome;
     size_t used;
@@ -622,7 +623,11 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     for (dt = DT_FIRST; dt > 0.0; dt = next_sweep_dt(&at, best, unstable)) {
         outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
         if (outcome < 0) return;
-        if (dt == DT_FIRST) floor_penetration = w.max_penetration;
+        if (dt == DT_FIRST) {
+            floor_penetration = w.max_penetration;
+            floor_steps = w.steps_run;
+            floor_stopped = outcome != 0;
+        }
         if (outcome != 0) {
             unstable = dt;
         } else {
@@ -644,11 +649,15 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     if (log.smallest_fail[0] && used < sizeof(r.detail))
         used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used, "; smallest unstable %s",
                                  log.smallest_fail);
-    /* The smallest dt is close to the dt -> 0 limit: what penetration the
-     * physics itself reaches, which the criterion's 1 R must leave room for. */
+    /* The smallest dt's run is the nearest to the converged physics (at the
+     * default 2,000 steps, 250 time units: the paper block's whole collapse):
+     * its penetration is what the physics itself reaches, which the 1 R
+     * limit must leave room for. */
     if (floor_penetration >= 0 && used < sizeof(r.detail))
         used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used,
-                                 "; penetration at dt %g (the physics' own): %.3g R", DT_FIRST,
+                                 "; penetration at dt %g over %d steps (%g time units%s): %.3g R",
+                                 DT_FIRST, floor_steps, floor_steps * DT_FIRST,
+                                 floor_stopped ? ", stopped at its first failure" : "",
                                  floor_penetration);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
