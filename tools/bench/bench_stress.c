@@ -452,7 +452,8 @@ bench_config stress_config(const struct stress *st, int integrator, int dims, in
 }
 
 /* Opens the run's sim with the set-up su; on failure reports the row as not
- * produced and returns its status (the sim destroyed). */
+ * produced and returns its status (the sim destroyed). The prepare hook runs
+ * within the open only, so cfg keeps no pointer to hu after it. */
 int stress_open_run(struct stress *st, bench_config *cfg, struct stress_setup *su,
                     struct stress_hook *hu, const char *label, ngrid_sim **sim) {
     char what[128];
@@ -464,6 +465,8 @@ int stress_open_run(struct stress *st, bench_config *cfg, struct stress_setup *s
     cfg->prepare = prepare;
     cfg->hook_user = hu;
     status = bench_sim_open(&st->s, cfg, sim, what, sizeof(what));
+    cfg->prepare = NULL;
+    cfg->hook_user = NULL;
     if (status != NGRID_OK) {
         bench_run_not_produced(&st->s, cfg->method, label, status, what);
         bench_progress_done(&st->s.progress, "not produced", 0);
@@ -496,8 +499,6 @@ static int watched_run(struct stress *st, bench_config *cfg, struct stress_setup
     ngrid_sim *sim;
     char what[128] = "";
     int status = stress_open_run(st, cfg, su, &hu, label, &sim);
-    cfg->prepare = NULL; /* hu ends here */
-    cfg->hook_user = NULL;
     if (status != NGRID_OK) return status;
     status = run_watched(st, sim, steps, c, hooks, w, what, sizeof(what));
     if (status != NGRID_OK) {
