@@ -607,27 +607,26 @@ static double next_sweep_dt(struct sweep_cursor *at, double best, double unstabl
 
 static void dt_sweep(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
-    struct watch w, best_w;
+    struct watch w, best_w, first_w; /* first_w: the DT_FIRST trial's */
     struct stress_row r;
     struct sweep_log log = {"", ""};
     bench_config cfg;
     char label[96];
-    double dt, best = 0.0, unstable = 0.0, floor_penetration = -1.0;
-    int floor_steps = 0, floor_stopped = 0;
+    double dt, best = 0.0, unstable = 0.0;
     struct sweep_cursor at = {0, 0};
-    int outcome;
+    int outcome, first_stopped = 0;
     size_t used;
 
     stress_label(label, sizeof(label), SC_DT_SWEEP, integrator, dims);
     bench_progress_row(&st->s.progress, label, (8.0 + DT_REFINE) * st->opt->sweep_steps * n);
     memset(&best_w, 0, sizeof(best_w));
+    memset(&first_w, 0, sizeof(first_w));
     for (dt = DT_FIRST; dt > 0.0; dt = next_sweep_dt(&at, best, unstable)) {
         outcome = logged_trial(st, integrator, dims, dt, label, &w, &cfg, &log);
         if (outcome < 0) return;
         if (dt == DT_FIRST) {
-            floor_penetration = w.max_penetration;
-            floor_steps = w.steps_run;
-            floor_stopped = outcome != 0;
+            first_w = w;
+            first_stopped = outcome != 0;
         }
         if (outcome != 0) {
             unstable = dt;
@@ -654,12 +653,12 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
      * default 2,000 steps, 250 time units: the paper block's whole collapse):
      * its penetration is what the physics itself reaches, which the 1 R
      * limit must leave room for. */
-    if (floor_penetration >= 0 && used < sizeof(r.detail))
+    if (used < sizeof(r.detail))
         used += (size_t)snprintf(r.detail + used, sizeof(r.detail) - used,
                                  "; penetration at dt %g over %d steps (%g time units%s): %.3g R",
-                                 DT_FIRST, floor_steps, floor_steps * DT_FIRST,
-                                 floor_stopped ? ", stopped at its first failure" : "",
-                                 floor_penetration);
+                                 DT_FIRST, first_w.steps_run, first_w.steps_run * DT_FIRST,
+                                 first_stopped ? ", stopped at its first failure" : "",
+                                 first_w.max_penetration);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
         snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
                  best / st->euler_dt[dims]);
