@@ -18,6 +18,29 @@ inline ulong sort_key(float4 p, uint axis) {
     return ((ulong)u << 32) | record_id(p);
 }
 
+/* Lines of any length sort with the bitonic network of the next power of
+ * two in its form where every comparator puts the smaller key first: stage
+ * k opens with the mirrored pairs (i, k - 1 - i) of each block of k, then
+ * the half-cleaners (a, a + j). Cells past the line's end would hold keys
+ * above all others and never move, so their comparators are skipped. */
+inline uint padded_length(uint line_len) {
+    uint p = 1;
+    while (p < line_len)
+        p <<= 1;
+    return p;
+}
+
+inline void bitonic_pair(uint t, uint k, uint j, uint *a, uint *b) {
+    if (j == k >> 1) {
+        uint block = t / j, i = t % j;
+        *a = block * k + i;
+        *b = block * k + k - 1 - i;
+    } else {
+        *a = 2 * j * (t / j) + (t % j);
+        *b = *a + j;
+    }
+}
+
 /* Lines already in order are the common case from one step to the next:
  * both kernels below test that first and then write nothing, so sort work
  * goes only where the order broke. A line out of order is sorted completely
@@ -47,14 +70,16 @@ __kernel void ngrid_sort_lines(__global float4 *pos, __global float4 *vel, uint 
         stage_pos[i] = pos[base + i * stride];
         stage_vel[i] = vel[base + i * stride];
     }
-    uint half_len = line_len >> 1;
-    for (uint k = 2; k <= line_len; k <<= 1) {
+    uint half_len = padded_length(line_len) >> 1;
+    for (uint k = 2; k <= 2 * half_len; k <<= 1) {
         for (uint j = k >> 1; j > 0; j >>= 1) {
             for (uint t = lid; t < half_len; t += lsz) {
-                uint a = 2 * j * (t / j) + (t % j), b = a + j;
+                uint a, b;
+                bitonic_pair(t, k, j, &a, &b);
+                if (b >= line_len) continue;
                 ulong ka = keys[a], kb = keys[b];
                 uint sa = slots[a], sb = slots[b];
-                int swap = (ka > kb) == ((a & k) == 0);
+                int swap = ka > kb;
                 keys[a] = swap ? kb : ka;
                 keys[b] = swap ? ka : kb;
                 slots[a] = swap ? sb : sa;
@@ -75,7 +100,10 @@ __kernel void ngrid_sort_lines(__global float4 *pos, __global float4 *vel, uint 
 __kernel void ngrid_sort_lines_serial(__global float4 *pos, __global float4 *vel, uint axis,
                                       uint line_len, uint stride, __global uint *changed,
                                       __local ulong *keys, __local uint *slots,
-                                      __local float4 *stage_pos, __local float4 *stage_vel) {
+                                      __local float4 *stage_pos, __local float4 *stage_vel,
+                                      uint line_count) {
+    /* The last group may reach past the lines (any lattice shape). */
+    if (get_global_id(0) >= line_count) return;
     uint lanes = get_local_size(0), lane = get_local_id(0);
     __local ulong *key = keys + lane;
     __local uint *slot = slots + lane;
@@ -96,13 +124,15 @@ __kernel void ngrid_sort_lines_serial(__global float4 *pos, __global float4 *vel
         staged_pos[i * lanes] = pos[base + i * stride];
         staged_vel[i * lanes] = vel[base + i * stride];
     }
-    uint half_len = line_len >> 1;
-    for (uint k = 2; k <= line_len; k <<= 1) {
+    uint half_len = padded_length(line_len) >> 1;
+    for (uint k = 2; k <= 2 * half_len; k <<= 1) {
         for (uint j = k >> 1; j > 0; j >>= 1) {
             for (uint t = 0; t < half_len; t++) {
-                uint a = ((t & ~(j - 1)) << 1) | (t & (j - 1)), b = a + j;
+                uint a, b;
+                bitonic_pair(t, k, j, &a, &b);
+                if (b >= line_len) continue;
                 ulong ka = key[a * lanes], kb = key[b * lanes];
-                if ((ka > kb) == ((a & k) == 0)) {
+                if (ka > kb) {
                     key[a * lanes] = kb;
                     key[b * lanes] = ka;
                     uint s = slot[a * lanes];
@@ -120,19 +150,21 @@ __kernel void ngrid_sort_lines_serial(__global float4 *pos, __global float4 *vel
 }
 
 /* One compare-exchange stage (k, j) of bitonic sort over every line at once,
- * in place: the fallback for lines longer than local memory holds. */
+ * in place: the fallback for lines longer than local memory holds.
+ * pair_count is lines * padded_length(line_len) / 2. */
 __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint axis, uint line_len,
                               uint stride, uint k, uint j, uint pair_count,
                               __global uint *changed) {
     uint t = get_global_id(0);
     if (t >= pair_count) return;
-    uint half_len = line_len >> 1;
-    uint line = t / half_len, u = t % half_len;
-    uint a = 2 * j * (u / j) + (u % j), b = a + j;
+    uint half_len = padded_length(line_len) >> 1;
+    uint line = t / half_len, a, b;
+    bitonic_pair(t % half_len, k, j, &a, &b);
+    if (b >= line_len) return;
     uint base = line_base(line, line_len, stride);
     uint ca = base + a * stride, cb = base + b * stride;
     float4 pa = pos[ca], pb = pos[cb];
-    if ((sort_key(pa, axis) > sort_key(pb, axis)) == ((a & k) == 0)) {
+    if (sort_key(pa, axis) > sort_key(pb, axis)) {
         float4 va = vel[ca];
         *changed = 1u;
         pos[ca] = pb;

@@ -39,7 +39,7 @@ static void grid_shape(const ngrid_sim *sim, ngridi_grid *g) {
  * work-item's serial loop), many small ones elsewhere. */
 static uint32_t chunk_count(const ngrid_sim *sim) {
     uint32_t chunk_len = sim->ctx->is_cpu ? 4096 : 256;
-    uint32_t chunks = (sim->cells + chunk_len - 1) / chunk_len;
+    uint32_t chunks = (sim->cell_capacity + chunk_len - 1) / chunk_len;
     return chunks ? chunks : 1;
 }
 
@@ -65,14 +65,15 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
         h->cell_first = NULL;
         h->cell_capacity = 0;
     }
-    size_t records = (size_t)sim->cells * sizeof(cl_uint);
+    size_t records = (size_t)sim->cell_capacity * sizeof(cl_uint);
     h->chunks = chunk_count(sim);
     int status = NGRID_OK;
     cl_mem *per_record[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1]};
     for (size_t i = 0; i < 4 && status == NGRID_OK; i++)
         status = ngridi_buffer_reserve(ctx, per_record[i], records);
     if (status == NGRID_OK)
-        status = ngridi_buffer_reserve(ctx, &h->overlap, (size_t)sim->cells * sizeof(cl_float));
+        status =
+            ngridi_buffer_reserve(ctx, &h->overlap, (size_t)sim->cell_capacity * sizeof(cl_float));
     if (status == NGRID_OK)
         status =
             ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));

@@ -124,9 +124,24 @@ struct ngrid_context {
 };
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
-enum { NGRIDI_IPARAMS = 9 };
+enum { NGRIDI_IPARAMS = 10 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
-enum { NGRIDI_FPARAMS = 18 };
+enum { NGRIDI_FPARAMS = 19 };
+
+#define NGRIDI_MAX_RADIUS 8
+#define NGRIDI_MAX_RADIUS_SLOTS (NGRIDI_MAX_RADIUS + 1)
+
+/* The recall check and what it decided (recall_check.c). */
+typedef struct ngridi_check {
+    uint64_t next_step;      /* steps_done at which the next check runs */
+    uint64_t rng;            /* picks the sampled particles */
+    double estimate;         /* recall of the search in use at the last check; < 0: none yet */
+    double ms;               /* wall time of the last check */
+    uint64_t fallback_steps; /* steps run on the uniform grid since the state was set */
+    int fallback;            /* the uniform grid runs until a window reaches the target */
+    int calm;                /* checks in a row that allowed a smaller radius */
+    double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
+} ngridi_check;
 
 struct ngrid_sim {
     ngrid_context *ctx;
@@ -135,8 +150,9 @@ struct ngrid_sim {
     int64_t iparam[NGRIDI_IPARAMS];
     double fparam[NGRIDI_FPARAMS];
 
-    uint32_t lattice[3]; /* cells per axis, powers of two; z is 1 in 2D */
-    uint32_t cells;      /* lattice[0] * lattice[1] * lattice[2] */
+    uint32_t lattice[3];    /* cells per axis, any counts; z is 1 in 2D */
+    uint32_t cells;         /* lattice[0] * lattice[1] * lattice[2]: the records in use */
+    uint32_t cell_capacity; /* records the buffers hold: every shape fits (lattice.c) */
 
     cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid reorder target */
     int cur;               /* which of pos/vel holds the state */
@@ -157,6 +173,7 @@ struct ngrid_sim {
 
     ngridi_hash_buffers hash;
     ngridi_probe_buffers probe;
+    ngridi_check check;
 
     const ngridi_kernels *kernels; /* the current variant's, owned by the context */
     uint64_t steps_done;
@@ -222,11 +239,55 @@ int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local,
 /* Rebuilds the lattice from the id-order staging buffer and sorts it fully. */
 int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
 
+/* Sets the window radius (1..NGRIDI_MAX_RADIUS), selecting its kernel variant. */
+int ngridi_sim_set_radius(ngrid_sim *sim, int radius);
+
+/* ---- the lattice on the host (lattice.c) ---- */
+
+/* NGRID_LATTICE_CUBIC for n particles: powers of two, product the smallest
+ * power of two >= n, split as evenly as possible with x getting the surplus. */
+void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
+/* Records the buffers of n particles hold: the cubic shape, and room for any
+ * NGRID_LATTICE_AUTO shape. */
+uint32_t ngridi_lattice_capacity(uint32_t n, uint32_t dims);
+/* NGRID_LATTICE_AUTO: cells per axis in proportion to the extents between
+ * the 0.5th and 99.5th percentiles of pos (n*dims, id order; plus 2R), any
+ * counts, product >= n and as small as that allows; the cubic shape if it
+ * would exceed capacity. Deterministic. */
+void ngridi_lattice_shape_auto(const float *pos, uint32_t n, uint32_t dims, double radius,
+                               uint32_t capacity, uint32_t shape[3]);
+/* The first placement by median splits (kd-style): id_of_cell (one entry per
+ * cell of `shape`, UINT32_MAX for a spare one) such that every line of every
+ * axis is sorted as the device sorts it, spare cells last. NGRID_OK or
+ * OUT_OF_MEMORY (no message). */
+int ngridi_lattice_place(const float *pos, uint32_t n, uint32_t dims, const uint32_t shape[3],
+                         uint32_t *id_of_cell);
+
+/* ---- the recall check (recall_check.c) ---- */
+
+#define NGRIDI_CHECK_EVERY 10     /* steps between checks */
+#define NGRIDI_CHECK_SAMPLES 4096 /* particles whose exact contacts a check finds */
+
+/* Whether checks run: the neighborhood grid with LATTICE_AUTO or a recall target. */
+int ngridi_check_enabled(const ngrid_sim *sim);
+/* Forgets what earlier checks decided; the next step checks. */
+void ngridi_check_reset(ngrid_sim *sim);
+/* Reads the lattice back, estimates the recall of every radius on a sample
+ * and applies the controller's choice (radius, re-placement, fallback). */
+int ngridi_check_run(ngrid_sim *sim);
+/* The method the step's search runs: the uniform grid while the neighborhood
+ * grid falls back to it, else NGRID_PARAM_METHOD. */
+int ngridi_search_method(const ngrid_sim *sim);
+
 /* ---- neighborhood grid (ngrid_method.c) ---- */
 
-/* Lattice shape for n particles: powers of two, product the smallest power of
- * two >= n, split as evenly as possible with x getting the surplus. */
-void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
+/* The shape NGRID_PARAM_LATTICE asks for, given positions by id. */
+void ngridi_ng_wanted_shape(const ngrid_sim *sim, const float *pos, uint32_t shape[3]);
+/* Takes `shape` and writes the particles (pos, vel: n*dims by id; vel may be
+ * NULL for zero) into the cells id_of_cell gives (ngridi_lattice_place),
+ * sentinels into its spare cells; then confirms the order with the full sort. */
+int ngridi_ng_upload_placed(ngrid_sim *sim, const float *pos, const float *vel,
+                            const uint32_t shape[3], const uint32_t *id_of_cell);
 /* Organizes the lattice for the gather as NGRID_PARAM_SORT says. */
 int ngridi_ng_organize(ngrid_sim *sim);
 /* One round of the full sort: every line of every axis sorted completely

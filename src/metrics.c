@@ -18,9 +18,9 @@ static size_t reduce_groups(size_t count) { return (count + REDUCE_GROUP - 1) / 
 static int probe_reserve(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     ngridi_probe_buffers *b = &sim->probe;
-    size_t records = (size_t)sim->cells * 4 * sizeof(cl_float);
+    size_t records = (size_t)sim->cell_capacity * 4 * sizeof(cl_float);
     size_t by_id = (size_t)sim->particle_count * 4 * sizeof(cl_float);
-    size_t values = (size_t)sim->cells * 2; /* >= 2 per particle for the force error */
+    size_t values = (size_t)sim->cell_capacity * 2; /* >= 2 per particle for the force error */
     int status = NGRID_OK;
     cl_mem *per_record[] = {&b->pos[0], &b->pos[1], &b->vel[0], &b->vel[1], &b->force};
     for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
@@ -208,11 +208,28 @@ int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value) {
     if (!sim) return NGRID_ERR_INVALID_ARG;
     ngrid_context *ctx = sim->ctx;
     NGRIDI_FAIL_IF(ctx, !value, NGRID_ERR_INVALID_ARG, "measure: value is NULL");
-    NGRIDI_FAIL_IF(ctx, metric < NGRID_METRIC_CONTACT_RECALL || metric > NGRID_METRIC_NONFINITE,
+    NGRIDI_FAIL_IF(ctx,
+                   metric < NGRID_METRIC_CONTACT_RECALL || metric > NGRID_METRIC_FALLBACK_STEPS,
                    NGRID_ERR_INVALID_ARG, "measure: unknown metric %d", metric);
+    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
+    if (metric == NGRID_METRIC_FALLBACK_STEPS) {
+        *value = (double)sim->check.fallback_steps;
+        return NGRID_OK;
+    }
+    if (metric == NGRID_METRIC_RECALL_ESTIMATE) {
+        if (method != NGRID_METHOD_NEIGHBORHOOD_GRID || sim->check.fallback) {
+            *value = 1.0; /* an exact search runs */
+            return NGRID_OK;
+        }
+        NGRIDI_FAIL_IF(ctx, sim->check.estimate < 0.0, NGRID_ERR_STATE,
+                       "measure: no recall check has run yet (the neighborhood grid checks "
+                       "every %d steps with NGRID_LATTICE_AUTO or a recall target)",
+                       NGRIDI_CHECK_EVERY);
+        *value = sim->check.estimate;
+        return NGRID_OK;
+    }
     int status = probe_reserve(sim);
     if (status != NGRID_OK) return status;
-    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
     switch (metric) {
     case NGRID_METRIC_CONTACT_RECALL: return contact_recall(sim, method, value);
     case NGRID_METRIC_FORCE_ERROR: return force_error(sim, method, value);

@@ -1,23 +1,55 @@
 /* The neighborhood grid: lattice shape, the full per-axis sort, the gather. */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
 
-void ngridi_lattice_shape(uint32_t n, uint32_t dims, uint32_t shape[3]) {
-    uint32_t e = 0;
-    while ((1u << e) < n)
-        e++;
-    if (dims == 2) {
-        shape[0] = 1u << ((e + 1) / 2);
-        shape[1] = 1u << (e / 2);
-        shape[2] = 1;
-    } else {
-        shape[0] = 1u << ((e + 2) / 3);
-        shape[1] = 1u << ((e + 1) / 3);
-        shape[2] = 1u << (e / 3);
+void ngridi_ng_wanted_shape(const ngrid_sim *sim, const float *pos, uint32_t shape[3]) {
+    if (sim->iparam[NGRID_PARAM_LATTICE - 100] == NGRID_LATTICE_CUBIC)
+        ngridi_lattice_shape(sim->particle_count, sim->dims, shape);
+    else
+        ngridi_lattice_shape_auto(pos, sim->particle_count, sim->dims,
+                                  sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200],
+                                  sim->cell_capacity, shape);
+}
+
+int ngridi_ng_upload_placed(ngrid_sim *sim, const float *pos, const float *vel,
+                            const uint32_t shape[3], const uint32_t *id_of_cell) {
+    ngrid_context *ctx = sim->ctx;
+    uint32_t n = sim->particle_count, dims = sim->dims;
+    uint32_t cells = shape[0] * shape[1] * shape[2];
+    size_t bytes = (size_t)cells * 4 * sizeof(float);
+    float *records = malloc(2 * bytes);
+    NGRIDI_FAIL_IF(ctx, !records, NGRID_ERR_OUT_OF_MEMORY,
+                   "placing the lattice: out of host memory");
+    float *velocities = records + (size_t)cells * 4;
+    memset(records, 0, 2 * bytes);
+    uint32_t spare = n;
+    for (uint32_t c = 0; c < cells; c++) {
+        float *p = records + (size_t)c * 4, *v = velocities + (size_t)c * 4;
+        /* Sentinels at +inf with ids n, n + 1, ... in cell order, so that
+         * their ties sort in place (as ngrid_place's, whose ids are cells). */
+        int real = id_of_cell[c] != UINT32_MAX;
+        uint32_t id = real ? id_of_cell[c] : spare++;
+        for (uint32_t a = 0; a < 3; a++)
+            p[a] = real ? (a < dims ? pos[(size_t)id * dims + a] : 0.0f) : INFINITY;
+        for (uint32_t a = 0; real && vel && a < dims; a++)
+            v[a] = vel[(size_t)id * dims + a];
+        memcpy(&p[3], &id, sizeof id);
     }
+    cl_int err = clEnqueueWriteBuffer(ctx->queue, sim->pos[sim->cur], CL_FALSE, 0, bytes, records,
+                                      0, NULL, NULL);
+    if (err == CL_SUCCESS)
+        err = clEnqueueWriteBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0, bytes, velocities, 0,
+                                   NULL, NULL);
+    if (err != CL_SUCCESS) clFinish(ctx->queue);
+    free(records);
+    NGRIDI_CL(ctx, err);
+    memcpy(sim->lattice, shape, 3 * sizeof(uint32_t));
+    sim->cells = cells;
+    return ngridi_ng_sort_until_sorted(sim);
 }
 
 /* Appends to buf (NUL-terminated, cap bytes). */
@@ -78,6 +110,15 @@ size_t ngridi_lane_group(ngrid_context *ctx, cl_kernel kernel) {
     return limit < NGRIDI_LANE_GROUP ? limit : NGRIDI_LANE_GROUP;
 }
 
+/* The power of two whose bitonic network sorts a line of len cells (the
+ * kernels skip the comparators past its end: cl/ngrid_sort.cl). */
+static uint32_t padded_length(uint32_t len) {
+    uint32_t p = 1;
+    while (p < len)
+        p <<= 1;
+    return p;
+}
+
 /* Local memory per line cell: a 64-bit key, a 32-bit slot, the record. */
 #define SORT_BYTES_PER_CELL (8 + 4 + 32)
 /* Lines per work-group of the serial kernel (its lanes). */
@@ -103,7 +144,7 @@ static int sort_axis_group(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_t
                            int phase) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->sort_lines;
-    size_t local = len / 2, limit = kernel_work_group_limit(ctx, k);
+    size_t local = padded_length(len) / 2, limit = kernel_work_group_limit(ctx, k);
     while (local > limit)
         local >>= 1;
     cl_int err = CL_SUCCESS;
@@ -122,6 +163,7 @@ static int sort_axis_serial(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     size_t lanes = SERIAL_LANES < lines ? SERIAL_LANES : lines;
     cl_int err = CL_SUCCESS;
     set_line_args(sim, k, axis, len, stride, lanes, &err);
+    err |= clSetKernelArg(k, 10, sizeof lines, &lines);
     NGRIDI_CL(ctx, err);
     return ngridi_enqueue(sim, k, lines, lanes, phase);
 }
@@ -144,7 +186,8 @@ static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
                             int phase) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->sort_step;
-    cl_uint a = axis, l = len, s = stride, pairs = sim->cells / 2;
+    cl_uint a = axis, l = len, s = stride, padded = padded_length(len);
+    cl_uint pairs = sim->cells / len * (padded / 2);
     NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof a, &a));
@@ -152,7 +195,7 @@ static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof s, &s));
     NGRIDI_CL(ctx, clSetKernelArg(k, 7, sizeof pairs, &pairs));
     NGRIDI_CL(ctx, clSetKernelArg(k, 8, sizeof(cl_mem), &sim->sort_changed));
-    for (cl_uint stage = 2; stage <= len; stage <<= 1) {
+    for (cl_uint stage = 2; stage <= padded; stage <<= 1) {
         for (cl_uint j = stage >> 1; j > 0; j >>= 1) {
             NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof stage, &stage));
             NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof j, &j));

@@ -23,6 +23,7 @@ static const param_info PARAMS[] = {
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 0, 1, 1, 1},
     {NGRID_PARAM_WALLS, "WALLS", 1, 0, 1, 1, 1},
     {NGRID_PARAM_TIMINGS, "TIMINGS", 1, 0, 1, 1, 1},
+    {NGRID_PARAM_LATTICE, "LATTICE", 1, 1, 2, NGRID_LATTICE_AUTO, NGRID_LATTICE_AUTO},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 1e-6, 10, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1e-6, 1, 1.0 / 64, 1.0 / 512},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0, 100, 0.5, 0.5},
@@ -41,6 +42,7 @@ static const param_info PARAMS[] = {
     {NGRID_PARAM_COLLIDER_Z, "COLLIDER_Z", 0, -1e4, 1e4, 0.8, 0.8},
     {NGRID_PARAM_COLLIDER_RADIUS, "COLLIDER_RADIUS", 0, 0, 1e4, 0.2, 0.2},
     {NGRID_PARAM_MAX_SPEED, "MAX_SPEED", 0, 0, 1e6, 0, 0},
+    {NGRID_PARAM_RECALL_TARGET, "RECALL_TARGET", 0, 0, 1, 0.99, 0.99},
 };
 
 static const param_info *find_param(int param) {

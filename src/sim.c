@@ -96,9 +96,9 @@ static void release_buffers(ngrid_sim *sim) {
 
 static int create_buffers(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
-    size_t records = (size_t)sim->cells * 4 * sizeof(float);
+    size_t records = (size_t)sim->cell_capacity * 4 * sizeof(float);
     size_t staged = (size_t)sim->particle_count * sim->dims * sizeof(float);
-    sim->soa_stride = sim->cells + 2 * NGRIDI_ROW_PAD;
+    sim->soa_stride = sim->cell_capacity + 2 * NGRIDI_ROW_PAD;
     size_t soa = (size_t)NGRIDI_SOA_ARRAYS * sim->soa_stride * sizeof(cl_float);
     size_t total = 5 * records + 2 * staged + soa + (size_t)sim->particle_count * sizeof(cl_uint);
     NGRIDI_FAIL_IF(ctx, total > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
@@ -161,6 +161,7 @@ int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
     ngridi_param_defaults(dims, sim->iparam, sim->fparam);
     ngridi_lattice_shape(particle_count, dims, sim->lattice);
     sim->cells = sim->lattice[0] * sim->lattice[1] * sim->lattice[2];
+    sim->cell_capacity = ngridi_lattice_capacity(particle_count, dims);
     int status = create_buffers(sim);
     if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, &sim->kernels);
     if (status == NGRID_OK) status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 0);
@@ -194,6 +195,21 @@ static int check_box_and_radius(ngrid_sim *sim, int param, double value) {
     return NGRID_OK;
 }
 
+static int upload_state(ngrid_sim *sim, const float *pos, const float *vel);
+
+/* The same particles in the shape NGRID_PARAM_LATTICE now asks for. */
+static int replace_lattice(ngrid_sim *sim) {
+    size_t values = (size_t)sim->particle_count * sim->dims;
+    float *pos = malloc(2 * values * sizeof *pos);
+    NGRIDI_FAIL_IF(sim->ctx, !pos, NGRID_ERR_OUT_OF_MEMORY, "set LATTICE: out of host memory");
+    int verlet_started = sim->verlet_started;
+    int status = ngrid_sim_read_state(sim, pos, pos + values, sim->particle_count);
+    if (status == NGRID_OK) status = upload_state(sim, pos, pos + values);
+    sim->verlet_started = verlet_started;
+    free(pos);
+    return status;
+}
+
 int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     NGRID_SIM_CHECK(sim);
     int status = ngridi_param_check(sim->ctx, param, 1, (double)value);
@@ -213,6 +229,25 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
                                                  sizeof dirty, dirty, 0, NULL, NULL));
     }
     if (param == NGRID_PARAM_INTEGRATOR && value != previous) sim->verlet_started = 0;
+    memcpy(sim->iparam, next, sizeof next);
+    sim->kernels = kernels;
+    /* What the checks decided holds for the search they watched. */
+    if ((param == NGRID_PARAM_METHOD || param == NGRID_PARAM_LATTICE) && value != previous) {
+        sim->check.next_step = sim->steps_done;
+        sim->check.fallback = 0;
+    }
+    if (param == NGRID_PARAM_LATTICE && value != previous) return replace_lattice(sim);
+    return NGRID_OK;
+}
+
+int ngridi_sim_set_radius(ngrid_sim *sim, int radius) {
+    if (radius == sim->iparam[NGRID_PARAM_NG_RADIUS - 100]) return NGRID_OK;
+    int64_t next[NGRIDI_IPARAMS];
+    memcpy(next, sim->iparam, sizeof next);
+    next[NGRID_PARAM_NG_RADIUS - 100] = radius;
+    const ngridi_kernels *kernels;
+    int status = select_kernels(sim, next, &kernels);
+    if (status != NGRID_OK) return status;
     memcpy(sim->iparam, next, sizeof next);
     sim->kernels = kernels;
     return NGRID_OK;
@@ -235,6 +270,10 @@ int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value) {
         return status;
     }
     sim->kernels = kernels;
+    if (param == NGRID_PARAM_RECALL_TARGET && value != previous) {
+        sim->check.next_step = sim->steps_done;
+        if (value <= 0.0) sim->check.fallback = 0; /* the fixed window runs */
+    }
     return NGRID_OK;
 }
 
@@ -281,9 +320,33 @@ int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel) {
     return status;
 }
 
+/* NGRID_LATTICE_AUTO: the shape from the positions and a placement by
+ * median splits, sorted from the start (the full sort confirms it). */
+static int place_auto(ngrid_sim *sim, const float *pos, const float *vel) {
+    uint32_t shape[3];
+    ngridi_ng_wanted_shape(sim, pos, shape);
+    uint32_t *id_of_cell = malloc((size_t)shape[0] * shape[1] * shape[2] * sizeof *id_of_cell);
+    int status = id_of_cell
+                     ? ngridi_lattice_place(pos, sim->particle_count, sim->dims, shape, id_of_cell)
+                     : NGRID_ERR_OUT_OF_MEMORY;
+    if (status == NGRID_OK) status = ngridi_ng_upload_placed(sim, pos, vel, shape, id_of_cell);
+    free(id_of_cell);
+    if (status == NGRID_ERR_OUT_OF_MEMORY)
+        return ngridi_fail(sim->ctx, status, "placing the lattice: out of host memory");
+    return status;
+}
+
 /* Uploads id-order arrays (already validated) and rebuilds the lattice. */
 static int upload_state(ngrid_sim *sim, const float *pos, const float *vel) {
     ngrid_context *ctx = sim->ctx;
+    if (sim->iparam[NGRID_PARAM_LATTICE - 100] == NGRID_LATTICE_AUTO) {
+        int status = place_auto(sim, pos, vel);
+        sim->verlet_started = 0;
+        return status;
+    }
+    /* NGRID_LATTICE_CUBIC: the first release's shape, id order, then sorted. */
+    ngridi_lattice_shape(sim->particle_count, sim->dims, sim->lattice);
+    sim->cells = sim->lattice[0] * sim->lattice[1] * sim->lattice[2];
     size_t bytes = (size_t)sim->particle_count * sim->dims * sizeof(float);
     NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_pos, CL_TRUE, 0, bytes, pos, 0,
                                         NULL, NULL));
@@ -305,7 +368,9 @@ int ngrid_sim_write_state(ngrid_sim *sim, const float *pos, const float *vel, si
                    "write_state: pos holds NaN or Inf; state unchanged");
     NGRIDI_FAIL_IF(ctx, vel && !all_finite(vel, values), NGRID_ERR_INVALID_ARG,
                    "write_state: vel holds NaN or Inf; state unchanged");
-    return upload_state(sim, pos, vel);
+    int status = upload_state(sim, pos, vel);
+    ngridi_check_reset(sim);
+    return status;
 }
 
 int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
@@ -346,6 +411,7 @@ int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed) {
     if (status == NGRID_ERR_INVALID_ARG)
         ngridi_fail(ctx, status, "load_scene: unknown scene %d", scene);
     if (status == NGRID_OK) status = upload_state(sim, pos, NULL);
+    if (status == NGRID_OK) ngridi_check_reset(sim);
     free(pos);
     return status;
 }
@@ -370,6 +436,7 @@ static int integrate(ngrid_sim *sim) {
 }
 
 int ngridi_method_search(ngrid_sim *sim, int method) {
+    if (method == NGRID_METHOD_NEIGHBORHOOD_GRID) method = ngridi_search_method(sim);
     int status;
     switch (method) {
     case NGRID_METHOD_UNIFORM_GRID:
@@ -387,6 +454,12 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
     NGRID_SIM_CHECK(sim);
     int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
     for (uint32_t s = 0; s < steps; s++) {
+        /* The check reads the lattice back: the one host round trip of a
+         * step, every NGRIDI_CHECK_EVERY steps. */
+        if (ngridi_check_enabled(sim) && sim->steps_done >= sim->check.next_step) {
+            int status = ngridi_check_run(sim);
+            if (status != NGRID_OK) return status;
+        }
         sim->recording = s + 1 == steps && sim->iparam[NGRID_PARAM_TIMINGS - 100];
         if (sim->recording) release_events(sim);
         int status = ngridi_method_search(sim, method);
@@ -394,6 +467,7 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
         sim->recording = 0;
         if (status != NGRID_OK) return status;
         sim->steps_done++;
+        if (ngridi_search_method(sim) != method) sim->check.fallback_steps++;
     }
     NGRIDI_CL(sim->ctx, clFlush(sim->ctx->queue));
     return NGRID_OK;
@@ -436,8 +510,15 @@ int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {
     NGRID_SIM_CHECK(sim);
     ngrid_context *ctx = sim->ctx;
     NGRIDI_FAIL_IF(ctx, !ms, NGRID_ERR_INVALID_ARG, "phase_ms: ms is NULL");
-    NGRIDI_FAIL_IF(ctx, phase < NGRID_PHASE_ORGANIZE || phase > NGRID_PHASE_TOTAL,
+    NGRIDI_FAIL_IF(ctx, phase < NGRID_PHASE_ORGANIZE || phase > NGRID_PHASE_RECALL_ESTIMATE,
                    NGRID_ERR_INVALID_ARG, "phase_ms: unknown phase %d", phase);
+    if (phase == NGRID_PHASE_RECALL_ESTIMATE) {
+        NGRIDI_FAIL_IF(ctx, sim->check.estimate < 0.0, NGRID_ERR_STATE,
+                       "phase_ms: no recall check has run (they run with NGRID_LATTICE_AUTO or "
+                       "a recall target, on the neighborhood grid)");
+        *ms = sim->check.ms;
+        return NGRID_OK;
+    }
     NGRIDI_FAIL_IF(ctx, sim->steps_done == 0, NGRID_ERR_STATE, "phase_ms: no step has run yet");
     NGRIDI_FAIL_IF(ctx, !sim->iparam[NGRID_PARAM_TIMINGS - 100], NGRID_ERR_STATE,
                    "phase_ms: timings are off (NGRID_PARAM_TIMINGS = 0)");
@@ -450,6 +531,13 @@ int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {
         total += part;
     }
     *ms = total;
+    return NGRID_OK;
+}
+
+int ngrid_sim_lattice_shape(const ngrid_sim *sim, uint32_t shape[3]) {
+    NGRID_SIM_CHECK(sim);
+    NGRIDI_FAIL_IF(sim->ctx, !shape, NGRID_ERR_INVALID_ARG, "lattice_shape: shape is NULL");
+    memcpy(shape, sim->lattice, 3 * sizeof(uint32_t));
     return NGRID_OK;
 }
 

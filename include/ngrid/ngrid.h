@@ -110,6 +110,12 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_SORT_FULL 1        /* bitonic per axis, every step */
 #define NGRID_SORT_INCREMENTAL 2 /* odd-even transposition passes */
 
+/* Lattice shapes of the neighborhood grid (NGRID_PARAM_LATTICE). */
+#define NGRID_LATTICE_AUTO                                                                         \
+    1 /* cells per axis in proportion to the particles' occupied extents (any                      \
+         integers), re-chosen as they move; the default */
+#define NGRID_LATTICE_CUBIC 2 /* the power-of-two near-cube of the first release */
+
 /* Integrators (NGRID_PARAM_INTEGRATOR). With relPos = pB - pA, n its unit
  * vector, relVel = vB - vA and overlap = 2R - |relPos|, every contact gives
  *   F = -SPRING*overlap*n + DAMPING*relVel + SHEAR*(relVel - (relVel.n)n)
@@ -150,8 +156,9 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_SPECIALIZE 106
 #define NGRID_PARAM_WALLS 107 /* 1: the box's walls collide; 0: an open box */
 #define NGRID_PARAM_TIMINGS                                                                        \
-    108 /* 1: keep the last step's profiling events for                                            \
-           ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
+    108                         /* 1: keep the last step's profiling events for                    \
+                                   ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
+#define NGRID_PARAM_LATTICE 109 /* NGRID_LATTICE_*, default AUTO */
 #define NGRID_PARAM_TIME_STEP 200
 #define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
 #define NGRID_PARAM_SPRING 202
@@ -170,6 +177,12 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_COLLIDER_Z 215
 #define NGRID_PARAM_COLLIDER_RADIUS 216
 #define NGRID_PARAM_MAX_SPEED 217 /* speed clamp per step; 0 = off */
+/* The neighborhood grid keeps its estimated contact recall at or above this
+ * (default 0.99): it raises and lowers NG_RADIUS (which then reads back the
+ * radius in use), re-shapes the lattice, and where no window up to r = 8
+ * reaches it, runs the exact uniform grid instead until one does. 0: the
+ * fixed NG_RADIUS of the first release. */
+#define NGRID_PARAM_RECALL_TARGET 218
 
 /* Scenes (ngrid_sim_load_scene). */
 #define NGRID_SCENE_PAPER 1     /* the NVIDIA sample's cubic lattice, jittered */
@@ -181,7 +194,8 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PHASE_ORGANIZE 1 /* sort, or hash + sort + cell ranges */
 #define NGRID_PHASE_GATHER 2   /* gather + collide */
 #define NGRID_PHASE_INTEGRATE 3
-#define NGRID_PHASE_TOTAL 4
+#define NGRID_PHASE_TOTAL 4           /* ORGANIZE + GATHER + INTEGRATE */
+#define NGRID_PHASE_RECALL_ESTIMATE 5 /* the last recall check (host and device, wall time) */
 
 /* Metrics (ngrid_sim_measure), on the current state. */
 #define NGRID_METRIC_CONTACT_RECALL 1
@@ -191,6 +205,13 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_METRIC_MAX_PENETRATION 5
 #define NGRID_METRIC_ESCAPED 6
 #define NGRID_METRIC_NONFINITE 7
+/* The contact recall the library estimated at its last check (an exact test
+ * of a random sample of particles; 1 for the exact methods): no search runs
+ * at the call. STATE before the first check. */
+#define NGRID_METRIC_RECALL_ESTIMATE 8
+/* Steps the neighborhood grid ran the exact completion (the uniform grid)
+ * since the scene was loaded or the state written. */
+#define NGRID_METRIC_FALLBACK_STEPS 9
 
 #define NGRID_MAX_PARTICLES 16777216u
 
@@ -247,6 +268,10 @@ NGRID_API int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms);
 /* Computes metric NGRID_METRIC_* on the current state; may run extra device
  * work (an exact search) but never changes the simulation state. */
 NGRID_API int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value);
+
+/* The neighborhood grid's lattice in use: cells per axis (z is 1 in 2D).
+ * Errors: INVALID_ARG (NULL). */
+NGRID_API int ngrid_sim_lattice_shape(const ngrid_sim *sim, uint32_t shape[3]);
 
 #ifdef __cplusplus
 }

@@ -97,6 +97,9 @@ INTEGRATOR_VERLET = 3
 SHAPE_SPHERE = 1
 SHAPE_BOX = 2
 
+LATTICE_AUTO = 1
+LATTICE_CUBIC = 2
+
 PARAM_METHOD = 100
 PARAM_NG_RADIUS = 101
 PARAM_SORT = 102
@@ -106,6 +109,7 @@ PARAM_SHAPE = 105
 PARAM_SPECIALIZE = 106
 PARAM_WALLS = 107
 PARAM_TIMINGS = 108
+PARAM_LATTICE = 109
 PARAM_TIME_STEP = 200
 PARAM_PARTICLE_RADIUS = 201
 PARAM_SPRING = 202
@@ -124,6 +128,7 @@ PARAM_COLLIDER_Y = 214
 PARAM_COLLIDER_Z = 215
 PARAM_COLLIDER_RADIUS = 216
 PARAM_MAX_SPEED = 217
+PARAM_RECALL_TARGET = 218
 
 SCENE_PAPER = 1
 SCENE_RANDOM = 2
@@ -134,6 +139,7 @@ PHASE_ORGANIZE = 1
 PHASE_GATHER = 2
 PHASE_INTEGRATE = 3
 PHASE_TOTAL = 4
+PHASE_RECALL_ESTIMATE = 5
 
 METRIC_CONTACT_RECALL = 1
 METRIC_FORCE_ERROR = 2
@@ -142,6 +148,8 @@ METRIC_TOTAL_ENERGY = 4
 METRIC_MAX_PENETRATION = 5
 METRIC_ESCAPED = 6
 METRIC_NONFINITE = 7
+METRIC_RECALL_ESTIMATE = 8
+METRIC_FALLBACK_STEPS = 9
 
 MAX_PARTICLES = 16777216
 
@@ -161,6 +169,7 @@ _VALUE_GROUPS = {
     PARAM_SORT: "SORT",
     PARAM_INTEGRATOR: "INTEGRATOR",
     PARAM_SHAPE: "SHAPE",
+    PARAM_LATTICE: "LATTICE",
 }
 
 
@@ -280,6 +289,7 @@ def _declare(lib):
         "ngrid_sim_read_contact_counts": (c_int, [sim_p, u32_p, c_size_t]),
         "ngrid_sim_phase_ms": (c_int, [sim_p, c_int, dbl_p]),
         "ngrid_sim_measure": (c_int, [sim_p, c_int, dbl_p]),
+        "ngrid_sim_lattice_shape": (c_int, [sim_p, u32_p]),
     }
     for name, (restype, argtypes) in table.items():
         fn = getattr(lib, name)
@@ -817,6 +827,14 @@ class Simulation:
         out = ctypes.c_double()
         self._check(_lib().ngrid_sim_measure(handle, metric, ctypes.byref(out)), "ngrid_sim_measure")
         return out.value
+
+    def lattice_shape(self):
+        """The neighborhood grid's lattice in use: (x, y, z) cells per axis
+        (z is 1 in 2D)."""
+        handle = self._live()
+        out = (ctypes.c_uint32 * 3)()
+        self._check(_lib().ngrid_sim_lattice_shape(handle, out), "ngrid_sim_lattice_shape")
+        return tuple(int(v) for v in out)
 
 
 def _param_property(name, value):

@@ -1,0 +1,427 @@
+/* The neighborhood grid's recall check: every NGRIDI_CHECK_EVERY steps the
+ * lattice is read back and, for a random sample of particles, their exact
+ * contacts are found on the host (a hashed grid of cells 2R wide) and each
+ * is binned by its lattice distance (the Chebyshev distance of the two
+ * cells): the share within distance r is the recall a window of radius r
+ * gives, for every r at once. From it the controller picks the radius that
+ * meets NGRID_PARAM_RECALL_TARGET, re-shapes and re-places the lattice when
+ * a fresh placement would do better, and runs the exact uniform grid where
+ * no window up to NGRIDI_MAX_RADIUS can. */
+#if !defined(_WIN32)
+#define _POSIX_C_SOURCE 199309L
+#endif
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "internal.h"
+
+/* Lattice distances binned up to here; the last bin is "farther". */
+#define DISTANCE_BINS (NGRIDI_MAX_RADIUS + 2)
+
+/* Checks in a row that allow a smaller radius before it is lowered. */
+#define CALM_CHECKS 3
+
+/* A shape is re-chosen when an axis drifts this far from the ideal one. */
+#define SHAPE_DRIFT 0.1
+
+static double now_ms(void) {
+#if defined(_WIN32)
+    return 1000.0 * (double)clock() / CLOCKS_PER_SEC;
+#else
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return 1e3 * (double)t.tv_sec + 1e-6 * (double)t.tv_nsec;
+#endif
+}
+
+void ngridi_check_reset(ngrid_sim *sim) {
+    ngridi_check *c = &sim->check;
+    c->next_step = sim->steps_done;
+    c->estimate = -1.0;
+    c->fallback = 0;
+    c->fallback_steps = 0;
+    c->calm = 0;
+    for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
+        c->last_recall[r] = -1.0;
+    c->rng = 0x6E67726964ull ^ sim->particle_count; /* the same run gives the same samples */
+}
+
+int ngridi_check_enabled(const ngrid_sim *sim) {
+    return sim->iparam[NGRID_PARAM_METHOD - 100] == NGRID_METHOD_NEIGHBORHOOD_GRID &&
+           (sim->iparam[NGRID_PARAM_LATTICE - 100] == NGRID_LATTICE_AUTO ||
+            sim->fparam[NGRID_PARAM_RECALL_TARGET - 200] > 0.0);
+}
+
+int ngridi_search_method(const ngrid_sim *sim) {
+    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
+    if (method == NGRID_METHOD_NEIGHBORHOOD_GRID && sim->check.fallback)
+        return NGRID_METHOD_UNIFORM_GRID;
+    return method;
+}
+
+/* ---- exact contacts of the sample (host) ---- */
+
+typedef struct host_grid {
+    double cell;
+    uint32_t mask;       /* table size - 1 */
+    uint32_t *start;     /* mask + 2 entries: bucket b holds items[start[b] .. start[b+1]) */
+    uint32_t *items;     /* ids by bucket */
+    int32_t *coordinate; /* the cell of each id, dims entries; INT32_MIN for non-finite */
+} host_grid;
+
+static int32_t cell_coordinate(float x, double cell) {
+    double c = floor((double)x / cell);
+    if (!(c > -1e9)) return INT32_MIN + 1; /* -inf or far below */
+    return c > 1e9 ? 1000000000 : (int32_t)c;
+}
+
+static uint32_t bucket_of(const int32_t *c, uint32_t dims, uint32_t mask) {
+    uint32_t h = (uint32_t)c[0] * 73856093u ^ (uint32_t)c[1] * 19349663u;
+    if (dims == 3) h ^= (uint32_t)c[2] * 83492791u;
+    return (h ^ (h >> 16)) & mask;
+}
+
+static void host_grid_free(host_grid *g) {
+    free(g->start);
+    free(g->items);
+    free(g->coordinate);
+}
+
+static int host_grid_build(host_grid *g, const float *pos, uint32_t n, uint32_t dims,
+                           double radius) {
+    uint32_t table = 1;
+    while (table < 2 * n)
+        table <<= 1;
+    g->cell = 2.0 * radius * (1.0 + 1e-5);
+    g->mask = table - 1;
+    g->start = calloc((size_t)table + 1, sizeof *g->start);
+    g->items = malloc((size_t)n * sizeof *g->items);
+    g->coordinate = malloc((size_t)n * dims * sizeof *g->coordinate);
+    if (!g->start || !g->items || !g->coordinate) return NGRID_ERR_OUT_OF_MEMORY;
+    for (uint32_t i = 0; i < n; i++) {
+        int32_t *c = g->coordinate + (size_t)i * dims;
+        int finite = 1;
+        for (uint32_t a = 0; a < dims; a++) {
+            float x = pos[(size_t)i * dims + a];
+            finite = finite && isfinite(x);
+            c[a] = cell_coordinate(x, g->cell);
+        }
+        if (!finite) c[0] = INT32_MIN; /* never a neighbour */
+        g->start[bucket_of(c, dims, g->mask) + 1]++;
+    }
+    for (uint32_t b = 0; b < table; b++)
+        g->start[b + 1] += g->start[b];
+    uint32_t *fill = malloc((size_t)table * sizeof *fill);
+    if (!fill) return NGRID_ERR_OUT_OF_MEMORY;
+    memcpy(fill, g->start, (size_t)table * sizeof *fill);
+    for (uint32_t i = 0; i < n; i++)
+        g->items[fill[bucket_of(g->coordinate + (size_t)i * dims, dims, g->mask)]++] = i;
+    free(fill);
+    return NGRID_OK;
+}
+
+static int touching(const float *pos, uint32_t dims, uint32_t i, uint32_t j, double reach,
+                    int boxes) {
+    double d2 = 0.0;
+    for (uint32_t a = 0; a < dims; a++) {
+        double d = (double)pos[(size_t)j * dims + a] - (double)pos[(size_t)i * dims + a];
+        if (boxes && !(fabs(d) < reach)) return 0;
+        d2 += d * d;
+    }
+    return boxes || d2 < reach * reach;
+}
+
+static uint32_t lattice_distance(uint32_t a, uint32_t b, const uint32_t shape[3]) {
+    uint32_t lx = shape[0], ly = shape[1];
+    int64_t d[3] = {(int64_t)(a % lx) - (int64_t)(b % lx),
+                    (int64_t)(a / lx % ly) - (int64_t)(b / lx % ly),
+                    (int64_t)(a / lx / ly) - (int64_t)(b / lx / ly)};
+    int64_t m = 0;
+    for (int k = 0; k < 3; k++) {
+        int64_t v = d[k] < 0 ? -d[k] : d[k];
+        if (v > m) m = v;
+    }
+    return (uint32_t)m;
+}
+
+/* The sample's exact contacts as (i, j) pairs into pairs[0 .. 2 * *count). */
+typedef struct contact_list {
+    uint32_t *pairs;
+    size_t count, cap;
+} contact_list;
+
+static int contact_add(contact_list *l, uint32_t i, uint32_t j) {
+    if (l->count == l->cap) {
+        size_t cap = l->cap ? 2 * l->cap : 4096;
+        uint32_t *grown = realloc(l->pairs, cap * 2 * sizeof *grown);
+        if (!grown) return NGRID_ERR_OUT_OF_MEMORY;
+        l->pairs = grown;
+        l->cap = cap;
+    }
+    l->pairs[2 * l->count] = i;
+    l->pairs[2 * l->count + 1] = j;
+    l->count++;
+    return NGRID_OK;
+}
+
+static int sample_contacts(const ngrid_sim *sim, const float *pos, const host_grid *g,
+                           const uint32_t *sample, uint32_t samples, contact_list *out) {
+    uint32_t dims = sim->dims;
+    double reach = 2.0 * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+    int boxes = sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_BOX;
+    int zr = dims == 3 ? 1 : 0;
+    for (uint32_t s = 0; s < samples; s++) {
+        uint32_t i = sample[s];
+        const int32_t *own = g->coordinate + (size_t)i * dims;
+        if (own[0] == INT32_MIN) continue;
+        for (int dz = -zr; dz <= zr; dz++)
+            for (int dy = -1; dy <= 1; dy++)
+                for (int dx = -1; dx <= 1; dx++) {
+                    int32_t c[3] = {own[0] + dx, own[1] + dy, dims == 3 ? own[2] + dz : 0};
+                    uint32_t b = bucket_of(c, dims, g->mask);
+                    for (uint32_t k = g->start[b]; k < g->start[b + 1]; k++) {
+                        uint32_t j = g->items[k];
+                        const int32_t *cj = g->coordinate + (size_t)j * dims;
+                        /* Another cell hashed to this bucket is not a neighbour here. */
+                        if (j == i || cj[0] != c[0] || cj[1] != c[1] ||
+                            (dims == 3 && cj[2] != c[2]))
+                            continue;
+                        if (!touching(pos, dims, i, j, reach, boxes)) continue;
+                        int status = contact_add(out, i, j);
+                        if (status != NGRID_OK) return status;
+                    }
+                }
+    }
+    return NGRID_OK;
+}
+
+/* Contacts binned by lattice distance under cell_of (cells by id). */
+static void distance_histogram(const contact_list *l, const uint32_t *cell_of,
+                               const uint32_t shape[3], double hist[DISTANCE_BINS]) {
+    for (int b = 0; b < DISTANCE_BINS; b++)
+        hist[b] = 0.0;
+    for (size_t k = 0; k < l->count; k++) {
+        uint32_t d =
+            lattice_distance(cell_of[l->pairs[2 * k]], cell_of[l->pairs[2 * k + 1]], shape);
+        hist[d < DISTANCE_BINS - 1 ? d : DISTANCE_BINS - 1] += 1.0;
+    }
+}
+
+/* The recall a window of radius r gives (1 with no contacts). */
+static double recall_at(const double hist[DISTANCE_BINS], int r) {
+    double found = 0.0, all = 0.0;
+    for (int b = 0; b < DISTANCE_BINS; b++) {
+        all += hist[b];
+        if (b <= r) found += hist[b];
+    }
+    return all > 0.0 ? found / all : 1.0;
+}
+
+/* The smallest radius whose recall reaches aim by the next check, as the
+ * trend since the last check (trend: by radius, < 0 for none) predicts;
+ * NGRIDI_MAX_RADIUS + 1 if none. */
+static int radius_needed(const double hist[DISTANCE_BINS], const double *trend, double aim) {
+    for (int r = 1; r <= NGRIDI_MAX_RADIUS; r++) {
+        double now = recall_at(hist, r);
+        double fall = trend && trend[r] > now ? trend[r] - now : 0.0;
+        if (now - fall >= aim) return r;
+    }
+    return NGRIDI_MAX_RADIUS + 1;
+}
+
+static int shape_drifted(const uint32_t want[3], const uint32_t have[3]) {
+    for (int a = 0; a < 3; a++) {
+        double tolerance = SHAPE_DRIFT * have[a];
+        if (fabs((double)want[a] - (double)have[a]) > (tolerance > 1.0 ? tolerance : 1.0)) return 1;
+    }
+    return 0;
+}
+
+/* ---- the check ---- */
+
+typedef struct check_scratch {
+    float *records;    /* cells float4 positions, w: the id's bits */
+    float *pos, *vel;  /* by id, dims each */
+    uint32_t *cell_of; /* lattice cell by id, as the device holds it */
+    uint32_t *fresh_cell_of, *fresh_id_of_cell;
+    uint32_t *sample;
+    host_grid grid;
+    contact_list contacts;
+} check_scratch;
+
+static void scratch_free(check_scratch *s) {
+    free(s->records);
+    free(s->pos);
+    free(s->vel);
+    free(s->cell_of);
+    free(s->fresh_cell_of);
+    free(s->fresh_id_of_cell);
+    free(s->sample);
+    host_grid_free(&s->grid);
+    free(s->contacts.pairs);
+}
+
+/* Reads the records back: positions by id and each id's cell. */
+static int read_records(ngrid_sim *sim, check_scratch *s) {
+    ngrid_context *ctx = sim->ctx;
+    uint32_t n = sim->particle_count, dims = sim->dims, cells = sim->cells;
+    s->records = malloc((size_t)cells * 4 * sizeof(float));
+    s->pos = malloc((size_t)n * dims * sizeof(float));
+    s->cell_of = malloc((size_t)n * sizeof(uint32_t));
+    NGRIDI_FAIL_IF(ctx, !s->records || !s->pos || !s->cell_of, NGRID_ERR_OUT_OF_MEMORY,
+                   "recall check: out of host memory");
+    NGRIDI_CL(ctx,
+              clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0,
+                                  (size_t)cells * 4 * sizeof(float), s->records, 0, NULL, NULL));
+    for (uint32_t c = 0; c < cells; c++) {
+        uint32_t id;
+        memcpy(&id, &s->records[(size_t)c * 4 + 3], sizeof id);
+        if (id >= n) continue;
+        s->cell_of[id] = c;
+        memcpy(s->pos + (size_t)id * dims, s->records + (size_t)c * 4, dims * sizeof(float));
+    }
+    return NGRID_OK;
+}
+
+/* Velocities by id, for a re-placement. */
+static int read_velocities(ngrid_sim *sim, check_scratch *s) {
+    ngrid_context *ctx = sim->ctx;
+    uint32_t n = sim->particle_count, dims = sim->dims, cells = sim->cells;
+    float *records = malloc((size_t)cells * 4 * sizeof(float));
+    s->vel = malloc((size_t)n * dims * sizeof(float));
+    if (!records || !s->vel) {
+        free(records);
+        return ngridi_fail(ctx, NGRID_ERR_OUT_OF_MEMORY, "recall check: out of host memory");
+    }
+    cl_int err = clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0,
+                                     (size_t)cells * 4 * sizeof(float), records, 0, NULL, NULL);
+    for (uint32_t c = 0; err == CL_SUCCESS && c < cells; c++) {
+        uint32_t id;
+        memcpy(&id, &s->records[(size_t)c * 4 + 3], sizeof id);
+        if (id < n)
+            memcpy(s->vel + (size_t)id * dims, records + (size_t)c * 4, dims * sizeof(float));
+    }
+    free(records);
+    NGRIDI_CL(ctx, err);
+    return NGRID_OK;
+}
+
+/* What the check decided. */
+typedef struct check_choice {
+    int radius;      /* the window from now on */
+    int fallback;    /* the uniform grid from now on */
+    int replace;     /* upload the fresh placement */
+    int calm;        /* the next check's ngridi_check.calm */
+    double estimate; /* recall of what runs now */
+} check_choice;
+
+static check_choice choose(const ngrid_sim *sim, int valid, const double *current,
+                           const double *fresh) {
+    const ngridi_check *c = &sim->check;
+    double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
+    int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    check_choice out = {radius, 0, 0, 0, 1.0};
+    if (target <= 0.0) {
+        /* A fixed window: the fresh placement only where it sees more. */
+        out.replace = fresh && (!valid || recall_at(fresh, radius) >= recall_at(current, radius));
+        out.estimate = recall_at(out.replace ? fresh : current, radius);
+        return out;
+    }
+    /* Aim above the target, so recall still meets it by the next check. */
+    double aim = target + 0.5 * (1.0 - target);
+    /* The current lattice keeps drifting as it did; a fresh one starts over. */
+    int need_current = valid ? radius_needed(current, c->last_recall, aim) : NGRIDI_MAX_RADIUS + 1;
+    int need_fresh = fresh ? radius_needed(fresh, NULL, aim) : NGRIDI_MAX_RADIUS + 1;
+    out.replace = fresh && (!valid || need_fresh <= need_current);
+    int need = out.replace ? need_fresh : need_current;
+    if (need > NGRIDI_MAX_RADIUS) {
+        /* No window reaches the aim: the uniform grid completes exactly. */
+        out.fallback = 1;
+        out.replace = 0;
+        return out;
+    }
+    /* Raise at once; lower only after CALM_CHECKS in a row allow it. */
+    if (need >= radius || c->fallback || c->calm + 1 >= CALM_CHECKS)
+        out.radius = need;
+    else
+        out.calm = c->calm + 1;
+    out.estimate = recall_at(out.replace ? fresh : current, out.radius);
+    return out;
+}
+
+/* Host-side failures carry no message of their own. */
+static int host_status(ngrid_sim *sim, int status) {
+    if (status == NGRID_ERR_OUT_OF_MEMORY)
+        return ngridi_fail(sim->ctx, status, "recall check: out of host memory");
+    return status;
+}
+
+int ngridi_check_run(ngrid_sim *sim) {
+    double start = now_ms();
+    ngridi_check *c = &sim->check;
+    uint32_t n = sim->particle_count, dims = sim->dims;
+    check_scratch s;
+    memset(&s, 0, sizeof s);
+    int valid = sim->lattice_valid && !c->fallback;
+    int status = read_records(sim, &s);
+    uint32_t samples = n < NGRIDI_CHECK_SAMPLES ? n : NGRIDI_CHECK_SAMPLES;
+    if (status == NGRID_OK) {
+        s.sample = malloc((size_t)samples * sizeof *s.sample);
+        status = s.sample ? host_grid_build(&s.grid, s.pos, n, dims,
+                                            sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200])
+                          : NGRID_ERR_OUT_OF_MEMORY;
+    }
+    if (status == NGRID_OK) {
+        for (uint32_t k = 0; k < samples; k++)
+            s.sample[k] = samples == n ? k : (uint32_t)(ngridi_splitmix64(&c->rng) % n);
+        status = sample_contacts(sim, s.pos, &s.grid, s.sample, samples, &s.contacts);
+    }
+    double current[DISTANCE_BINS] = {0}, fresh[DISTANCE_BINS] = {0};
+    const double *fresh_hist = NULL;
+    uint32_t shape[3];
+    if (status == NGRID_OK) {
+        if (valid) distance_histogram(&s.contacts, s.cell_of, sim->lattice, current);
+        ngridi_ng_wanted_shape(sim, s.pos, shape);
+        double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
+        int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+        /* A fresh placement costs a host sort: tried only where it may pay. */
+        int try_fresh = !valid || shape_drifted(shape, sim->lattice) ||
+                        (target > 0.0 && recall_at(current, radius) < target);
+        if (try_fresh) {
+            s.fresh_id_of_cell = malloc((size_t)shape[0] * shape[1] * shape[2] * sizeof(uint32_t));
+            s.fresh_cell_of = malloc((size_t)n * sizeof(uint32_t));
+            status = s.fresh_id_of_cell && s.fresh_cell_of
+                         ? ngridi_lattice_place(s.pos, n, dims, shape, s.fresh_id_of_cell)
+                         : NGRID_ERR_OUT_OF_MEMORY;
+            if (status == NGRID_OK) {
+                for (uint32_t cell = 0; cell < shape[0] * shape[1] * shape[2]; cell++)
+                    if (s.fresh_id_of_cell[cell] != UINT32_MAX)
+                        s.fresh_cell_of[s.fresh_id_of_cell[cell]] = cell;
+                distance_histogram(&s.contacts, s.fresh_cell_of, shape, fresh);
+                fresh_hist = fresh;
+            }
+        }
+    }
+    status = host_status(sim, status);
+    if (status == NGRID_OK) {
+        check_choice pick = choose(sim, valid, current, fresh_hist);
+        if (pick.replace) status = read_velocities(sim, &s);
+        if (status == NGRID_OK && pick.replace)
+            status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
+        if (status == NGRID_OK) status = ngridi_sim_set_radius(sim, pick.radius);
+        if (status == NGRID_OK) {
+            c->fallback = pick.fallback;
+            c->calm = pick.calm;
+            c->estimate = pick.estimate;
+            const double *kept = pick.replace ? fresh : (valid ? current : NULL);
+            for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
+                c->last_recall[r] = kept && !pick.fallback ? recall_at(kept, r) : -1.0;
+        }
+    }
+    scratch_free(&s);
+    c->next_step = sim->steps_done + NGRIDI_CHECK_EVERY;
+    c->ms = now_ms() - start;
+    return status;
+}
