@@ -20,7 +20,9 @@ add_executable(ngrid-view
   view_interop.c
   view_screenshot.c
   gl_loader.c
+  ../common/scene_box.c
 )
+target_include_directories(ngrid-view PRIVATE ../common)
 set_target_properties(ngrid-view PROPERTIES
   C_STANDARD 99
   C_STANDARD_REQUIRED ON

@@ -1,6 +1,8 @@
 /* ngrid-view: option parsing, names and the --help text. */
 #include "view_options.h"
 
+#include "scene_box.h"
+
 #include <ngrid/ngrid.h>
 
 #include <errno.h>
@@ -58,6 +60,11 @@ static void usage(FILE *f) {
             "  --scene NAME       paper, random, clustered, dam (default paper)\n"
             "  --method NAME      ng, ug, brute (default ng)\n"
             "  --radius R         neighborhood grid radius 1..8 (default 2)\n"
+            "  --box MODE         scaled or fixed (default scaled): scaled grows the box with\n"
+            "                     the count, [-b, b] with b = s * 2R (s the paper block's side),\n"
+            "                     so the paper block fills 1/8 of it in 3D (1/4 in 2D) at every\n"
+            "                     count, the collider scaled by b, as ngrid-bench --box does;\n"
+            "                     fixed is the [-1, 1] box of the NVIDIA sample\n"
             "  --color MODE       speed or contacts (default speed)\n"
             "  --steps-per-frame K  simulation steps per rendered frame (default 1)\n"
             "  --seed S           scene seed (default 1)\n"
@@ -93,6 +100,7 @@ int view_options_parse(int argc, char **argv, view_options *opt) {
     opt->scene = NGRID_SCENE_PAPER;
     opt->method = NGRID_METHOD_NEIGHBORHOOD_GRID;
     opt->radius = 2;
+    opt->box = SCENE_BOX_SCALED;
     opt->color = VIEW_COLOR_SPEED;
     opt->steps_per_frame = 1;
     opt->seed = 1;
@@ -123,6 +131,9 @@ int view_options_parse(int argc, char **argv, view_options *opt) {
         } else if (strcmp(a, "--radius") == 0) {
             if (!parse_long(v, 1, 8, &n)) return bad("radius (1..8)", v);
             opt->radius = (int)n;
+        } else if (strcmp(a, "--box") == 0) {
+            opt->box = scene_box_lookup(v);
+            if (opt->box < 0) return bad("box (scaled or fixed)", v);
         } else if (strcmp(a, "--color") == 0) {
             if (!value_of(color_names, COUNT_OF(color_names), v, &opt->color))
                 return bad("color mode", v);

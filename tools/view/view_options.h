@@ -13,6 +13,7 @@ typedef struct view_options {
     int scene;  /* NGRID_SCENE_* */
     int method; /* NGRID_METHOD_* */
     int radius; /* NG_RADIUS */
+    int box;    /* SCENE_BOX_* (tools/common/scene_box.h) */
     int color;  /* VIEW_COLOR_* */
     int steps_per_frame;
     uint64_t seed;

@@ -1,6 +1,8 @@
 /* ngrid-view: simulation control through the public API. */
 #include "view_sim.h"
 
+#include "scene_box.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,6 +43,11 @@ int view_sim_open(view_sim *vs, const view_options *opt) {
     status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, opt->radius);
     if (status != NGRID_OK) return report(vs, "cannot set the radius", status);
     vs->radius = opt->radius;
+    /* Before the box and collider are read: the renderer frames that box. */
+    char what[128];
+    status =
+        scene_box_apply(vs->sim, opt->box, vs->count, (int)vs->dims, 0.0, NULL, what, sizeof what);
+    if (status != NGRID_OK) return report(vs, what, status);
     if ((status = get_f(vs, NGRID_PARAM_BOX_MIN, &vs->box_lo)) != NGRID_OK ||
         (status = get_f(vs, NGRID_PARAM_BOX_MAX, &vs->box_hi)) != NGRID_OK ||
         (status = get_f(vs, NGRID_PARAM_PARTICLE_RADIUS, &vs->particle_radius)) != NGRID_OK ||
