@@ -8,19 +8,25 @@ endif()
 
 add_executable(ngrid-bench
   bench/bench_main.c
+  bench/bench_commands.c
   bench/bench_options.c
   bench/bench_csv.c
   bench/bench_progress.c
   bench/bench_session.c
   bench/bench_run.c
+  bench/bench_sample.c
   bench/bench_sweep.c
   bench/bench_pareto.c
+  bench/bench_track.c
   bench/bench_skip.c
   bench/bench_stress.c
   bench/bench_stress_input.c
   bench/bench_devices.c
   bench/bench_roofline.c
+  common/scene_box.c
 )
+# common/: what the bench and the viewer share (the scene box rule).
+target_include_directories(ngrid-bench PRIVATE common)
 set_target_properties(ngrid-bench PROPERTIES
   C_STANDARD 99
   C_STANDARD_REQUIRED ON

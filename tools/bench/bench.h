@@ -6,7 +6,7 @@
 #include "bench_run.h"
 
 /* The format_version column: bumped when a column's meaning changes. */
-#define BENCH_FORMAT_VERSION 1
+#define BENCH_FORMAT_VERSION 2
 
 /* Significant digits of the CSV numbers, and of the errors (recall, force
  * error, drift), where one missed contact in a million must still show. */
@@ -20,11 +20,24 @@ int bench_pareto_main(const bench_options *opt);
 int bench_skip_main(const bench_options *opt);
 int bench_stress_main(const bench_options *opt);
 int bench_roofline_main(const bench_options *opt);
+int bench_track_main(const bench_options *opt);
+
+/* Runs subcommand BENCH_CMD_* (bench_commands.c); returns its exit code. */
+int bench_command_run(int command, const bench_options *opt);
 
 /* sweep's columns (BENCH.md), and one row's fields in that order; the caller
  * appends any further fields and ends the row. */
 extern const char bench_sweep_columns[];
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res);
+
+/* The run-long columns every long-format row ends with (format_version 2),
+ * after the subcommand's own, and their fields. */
+extern const char bench_run_long_columns[];
+void bench_run_long_fields(bench_session *s, const bench_config *cfg, const bench_result *res);
+
+/* A lattice-only field: '-' for a method without a lattice, else the
+ * metric's field (empty when unavailable). */
+void bench_lattice_field(bench_csv *w, int method, const bench_metric *m, int digits);
 
 /* A metric's field: its value, or empty when unavailable. */
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits);

@@ -18,9 +18,7 @@ int main(int argc, char **argv) {
      * if something in the process changes the locale. */
     setlocale(LC_ALL, "C");
 
-    if (argc < 2)
-        return bench_usage_error(
-            "missing command: devices, sweep, pareto, skip, stress or roofline");
+    if (argc < 2) return bench_usage_error("missing command: %s", bench_command_list());
     if (strcmp(argv[1], "-h") == 0 || strcmp(argv[1], "--help") == 0) {
         bench_print_help();
         return 0;
@@ -33,9 +31,8 @@ int main(int argc, char **argv) {
     if (command < 0) {
         if (argv[1][0] == '-')
             return bench_usage_error("expected a command before option '%s'", argv[1]);
-        return bench_usage_error(
-            "unknown command '%s': expected devices, sweep, pareto, skip, stress or roofline",
-            argv[1]);
+        return bench_usage_error("unknown command '%s': expected %s", argv[1],
+                                 bench_command_list());
     }
     switch (bench_options_parse(command, argc - 2, argv + 2, &opt)) {
     case BENCH_PARSE_HELP: bench_print_help(); return 0;
@@ -43,12 +40,5 @@ int main(int argc, char **argv) {
     case BENCH_PARSE_USAGE: return 2;
     default: break;
     }
-    switch (command) {
-    case BENCH_CMD_DEVICES: return bench_devices_main(&opt);
-    case BENCH_CMD_SWEEP: return bench_sweep_main(&opt);
-    case BENCH_CMD_SKIP: return bench_skip_main(&opt);
-    case BENCH_CMD_STRESS: return bench_stress_main(&opt);
-    case BENCH_CMD_ROOFLINE: return bench_roofline_main(&opt);
-    default: return bench_pareto_main(&opt);
-    }
+    return bench_command_run(command, &opt);
 }

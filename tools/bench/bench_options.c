@@ -1,6 +1,8 @@
 /* ngrid-bench: option parsing, defaults, names and the --help text. */
 #include "bench_options.h"
 
+#include "scene_box.h"
+
 #include <ngrid/ngrid.h>
 
 #include <errno.h>
@@ -9,13 +11,24 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define DEFAULT_STEPS 20
-#define DEFAULT_WARMUP 5
+/* The timed window: steps 150..250 of the run, where the paper block's
+ * collapse in the scaled box has its most kinetic energy at every count
+ * (measured on PoCL: the peak falls between steps 150 and 300 from 1,024 to
+ * 262,144; by step 400 the small blocks have come to rest, 1% of the peak).
+ * The run goes on untimed to step 500, so that its samples (every 50 steps,
+ * 11 or 12 in all) see the settled pile too, where a lattice left disordered
+ * by the collapse misses contacts most. */
+#define DEFAULT_STEPS 100
+#define DEFAULT_WARMUP 150
+#define DEFAULT_TAIL 250
+#define DEFAULT_SAMPLE_EVERY 50
 #define DEFAULT_PARETO_PARTICLES 65536u
 #define DEFAULT_STRESS_PARTICLES 4096u
+#define DEFAULT_TRACK_PARTICLES 32768u
+#define DEFAULT_TRACK_STEPS 1000
 #define DEFAULT_LONG_STEPS 100000
 #define DEFAULT_SWEEP_STEPS 2000
-#define DEFAULT_SAMPLE_EVERY 1
+#define DEFAULT_STRESS_SAMPLE_EVERY 1
 #define DEFAULT_ROOFLINE_STEPS 10
 #define DEFAULT_ROOFLINE_WARMUP 2
 #define DEFAULT_ROOFLINE_MIB 64
@@ -27,10 +40,6 @@ struct name_value {
     int value;
 };
 
-static const struct name_value command_names[] = {
-    {"devices", BENCH_CMD_DEVICES}, {"sweep", BENCH_CMD_SWEEP},   {"pareto", BENCH_CMD_PARETO},
-    {"skip", BENCH_CMD_SKIP},       {"stress", BENCH_CMD_STRESS}, {"roofline", BENCH_CMD_ROOFLINE},
-};
 static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
                                                  {"ug", NGRID_METHOD_UNIFORM_GRID},
                                                  {"brute", NGRID_METHOD_BRUTE_FORCE}};
@@ -44,6 +53,8 @@ static const struct name_value integrator_names[] = {
     {"euler", NGRID_INTEGRATOR_EULER},
     {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
     {"verlet", NGRID_INTEGRATOR_VERLET}};
+static const struct name_value lattice_names[] = {{"auto", NGRID_LATTICE_AUTO},
+                                                  {"cubic", NGRID_LATTICE_CUBIC}};
 
 #define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
 
@@ -65,9 +76,6 @@ static int value_of(const struct name_value *table, size_t n, const char *name, 
     return 0;
 }
 
-const char *bench_command_name(int command) {
-    return name_of(command_names, COUNT_OF(command_names), command);
-}
 const char *bench_method_name(int method) {
     return name_of(method_names, COUNT_OF(method_names), method);
 }
@@ -79,9 +87,8 @@ const char *bench_integrator_name(int integrator) {
     return name_of(integrator_names, COUNT_OF(integrator_names), integrator);
 }
 
-int bench_command_lookup(const char *name) {
-    int command;
-    return value_of(command_names, COUNT_OF(command_names), name, &command) ? command : -1;
+const char *bench_lattice_name(int lattice) {
+    return name_of(lattice_names, COUNT_OF(lattice_names), lattice);
 }
 
 int bench_usage_error(const char *fmt, ...) {
@@ -102,6 +109,7 @@ enum opt_id {
     OPT_SCENE,
     OPT_STEPS,
     OPT_WARMUP,
+    OPT_TAIL,
     OPT_SEED,
     OPT_CSV,
     OPT_METHOD,
@@ -118,6 +126,9 @@ enum opt_id {
     OPT_SAMPLE_EVERY,
     OPT_SCENARIOS,
     OPT_MIB,
+    OPT_BOX,
+    OPT_RECALL_TARGET,
+    OPT_LATTICE,
     OPT_HELP,
     OPT_VERSION
 };
@@ -128,8 +139,9 @@ enum opt_id {
 #define FOR_SKIP (1u << BENCH_CMD_SKIP)
 #define FOR_STRESS (1u << BENCH_CMD_STRESS)
 #define FOR_ROOFLINE (1u << BENCH_CMD_ROOFLINE)
+#define FOR_TRACK (1u << BENCH_CMD_TRACK)
 #define FOR_TIMED (FOR_SWEEP | FOR_PARETO | FOR_SKIP)
-#define FOR_RUNS (FOR_TIMED | FOR_STRESS)
+#define FOR_RUNS (FOR_TIMED | FOR_STRESS | FOR_TRACK)
 #define FOR_ALL (FOR_DEVICES | FOR_RUNS | FOR_ROOFLINE)
 
 struct opt_spec {
@@ -141,29 +153,34 @@ struct opt_spec {
 
 /* pareto sweeps radius, sort and passes itself and runs its own methods, so
  * those options would be silently ignored there: they are refused instead.
- * Likewise skip (its cases set scene, method and sort) and stress (its
- * scenarios set scene and step counts). */
+ * Likewise skip (its cases set scene, method and sort), stress (its
+ * scenarios set scene and step counts) and track (no warm-up: every step is
+ * tracked). */
 static const struct opt_spec opt_specs[] = {
     {"--device", OPT_DEVICE, 1, FOR_RUNS | FOR_ROOFLINE},
     {"--dims", OPT_DIMS, 1, FOR_RUNS},
-    {"--scene", OPT_SCENE, 1, FOR_SWEEP | FOR_PARETO},
-    {"--steps", OPT_STEPS, 1, FOR_TIMED | FOR_ROOFLINE},
+    {"--scene", OPT_SCENE, 1, FOR_SWEEP | FOR_PARETO | FOR_TRACK},
+    {"--steps", OPT_STEPS, 1, FOR_TIMED | FOR_ROOFLINE | FOR_TRACK},
     {"--warmup", OPT_WARMUP, 1, FOR_TIMED | FOR_ROOFLINE},
+    {"--tail", OPT_TAIL, 1, FOR_TIMED},
     {"--seed", OPT_SEED, 1, FOR_RUNS},
     {"--csv", OPT_CSV, 1, FOR_ALL},
-    {"--method", OPT_METHOD, 1, FOR_SWEEP | FOR_STRESS},
-    {"--radius", OPT_RADIUS, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS},
-    {"--sort", OPT_SORT, 1, FOR_SWEEP | FOR_STRESS},
-    {"--passes", OPT_PASSES, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS},
+    {"--method", OPT_METHOD, 1, FOR_SWEEP | FOR_STRESS | FOR_TRACK},
+    {"--radius", OPT_RADIUS, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS | FOR_TRACK},
+    {"--sort", OPT_SORT, 1, FOR_SWEEP | FOR_STRESS | FOR_TRACK},
+    {"--passes", OPT_PASSES, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS | FOR_TRACK},
+    {"--recall-target", OPT_RECALL_TARGET, 1, FOR_SWEEP | FOR_SKIP | FOR_STRESS | FOR_TRACK},
+    {"--lattice", OPT_LATTICE, 1, FOR_RUNS},
+    {"--box", OPT_BOX, 1, FOR_RUNS},
     {"--integrator", OPT_INTEGRATOR, 1, FOR_RUNS},
     {"-q", OPT_QUIET, 0, FOR_ALL},
     {"--quiet", OPT_QUIET, 0, FOR_ALL},
     {"--table1", OPT_TABLE1, 0, FOR_SWEEP},
     {"--counts", OPT_COUNTS, 1, FOR_SWEEP},
-    {"--particles", OPT_PARTICLES, 1, FOR_PARETO | FOR_SKIP | FOR_STRESS},
+    {"--particles", OPT_PARTICLES, 1, FOR_PARETO | FOR_SKIP | FOR_STRESS | FOR_TRACK},
     {"--long-steps", OPT_LONG_STEPS, 1, FOR_STRESS},
     {"--sweep-steps", OPT_SWEEP_STEPS, 1, FOR_STRESS},
-    {"--sample-every", OPT_SAMPLE_EVERY, 1, FOR_STRESS},
+    {"--sample-every", OPT_SAMPLE_EVERY, 1, FOR_RUNS},
     {"--scenarios", OPT_SCENARIOS, 1, FOR_STRESS},
     {"--mib", OPT_MIB, 1, FOR_ROOFLINE},
     {"-h", OPT_HELP, 0, FOR_ALL},
@@ -256,6 +273,25 @@ static int parse_name_option(const char *name, const char *value, const struct n
     return 0;
 }
 
+/* A recall target within the library's bounds for it ([0, 1] where this
+ * build cannot say: it does not know the parameter yet, and a row that sets
+ * it says so). */
+static int parse_recall_target(const char *value, bench_options *opt) {
+    double lo = 0.0, hi = 1.0, v;
+    char *end;
+    if (ngrid_param_bounds(NGRID_PARAM_RECALL_TARGET, &lo, &hi) != NGRID_OK) {
+        lo = 0.0;
+        hi = 1.0;
+    }
+    errno = 0;
+    v = strtod(value, &end);
+    if (value[0] == '\0' || errno != 0 || *end != '\0' || !(v >= lo && v <= hi))
+        return bench_usage_error("bad --recall-target '%s': expected a number in %g..%g", value, lo,
+                                 hi);
+    opt->recall_target = v;
+    return 0;
+}
+
 static int set_option(const struct opt_spec *spec, const char *value, bench_options *opt) {
     long long lo, hi, v;
     int method;
@@ -271,6 +307,7 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
                                  &opt->scene);
     case OPT_STEPS: return parse_int_option(spec->name, value, 1, 1000000, &opt->steps);
     case OPT_WARMUP: return parse_int_option(spec->name, value, 0, 1000000, &opt->warmup);
+    case OPT_TAIL: return parse_int_option(spec->name, value, 0, 1000000, &opt->tail);
     case OPT_SEED:
         if (!parse_u64(value, &opt->seed))
             return bench_usage_error("bad --seed '%s': expected an unsigned 64-bit integer", value);
@@ -321,6 +358,14 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
         opt->scenarios = value;
         return 0;
     case OPT_MIB: return parse_int_option(spec->name, value, 1, 65536, &opt->mib);
+    case OPT_BOX:
+        opt->box = scene_box_lookup(value);
+        if (opt->box < 0) return bench_usage_error("bad --box '%s': expected scaled|fixed", value);
+        return 0;
+    case OPT_RECALL_TARGET: return parse_recall_target(value, opt);
+    case OPT_LATTICE:
+        return parse_name_option(spec->name, value, lattice_names, COUNT_OF(lattice_names),
+                                 &opt->lattice);
     case OPT_HELP:
     case OPT_VERSION: return 0;
     }
@@ -336,6 +381,7 @@ static void set_defaults(int command, bench_options *opt) {
     opt->scene = NGRID_SCENE_PAPER;
     opt->steps = DEFAULT_STEPS;
     opt->warmup = DEFAULT_WARMUP;
+    opt->tail = DEFAULT_TAIL;
     opt->seed = 1;
     opt->methods[0] = NGRID_METHOD_NEIGHBORHOOD_GRID;
     opt->methods[1] = NGRID_METHOD_UNIFORM_GRID;
@@ -350,12 +396,22 @@ static void set_defaults(int command, bench_options *opt) {
         command == BENCH_CMD_STRESS ? DEFAULT_STRESS_PARTICLES : DEFAULT_PARETO_PARTICLES;
     opt->long_steps = DEFAULT_LONG_STEPS;
     opt->sweep_steps = DEFAULT_SWEEP_STEPS;
-    opt->sample_every = DEFAULT_SAMPLE_EVERY;
+    opt->sample_every =
+        command == BENCH_CMD_STRESS ? DEFAULT_STRESS_SAMPLE_EVERY : DEFAULT_SAMPLE_EVERY;
     opt->scenarios = NULL;
     opt->mib = DEFAULT_ROOFLINE_MIB;
+    opt->box = SCENE_BOX_SCALED;
+    opt->lattice = 0;
     if (command == BENCH_CMD_ROOFLINE) {
         opt->steps = DEFAULT_ROOFLINE_STEPS;
         opt->warmup = DEFAULT_ROOFLINE_WARMUP;
+        opt->tail = 0;
+    }
+    if (command == BENCH_CMD_TRACK) {
+        opt->steps = DEFAULT_TRACK_STEPS;
+        opt->warmup = 0;
+        opt->tail = 0;
+        opt->particles = DEFAULT_TRACK_PARTICLES;
     }
 }
 
@@ -421,6 +477,8 @@ int bench_options_parse(int command, int argc, char **argv, bench_options *opt) 
     opt->dims_given = (seen >> OPT_DIMS) & 1u;
     opt->method_given = (seen >> OPT_METHOD) & 1u;
     opt->integrator_given = (seen >> OPT_INTEGRATOR) & 1u;
+    opt->radius_given = (seen >> OPT_RADIUS) & 1u;
+    opt->recall_target_given = (seen >> OPT_RECALL_TARGET) & 1u;
     if (command == BENCH_CMD_STRESS && opt->method_given && opt->method_count != 1) {
         bench_usage_error("stress runs one method: --method ng, ug or brute");
         return BENCH_PARSE_USAGE;
@@ -440,62 +498,109 @@ void bench_print_help(void) {
            "(or when no row at all could be produced; stress: also when a row fails), 2 on a\n"
            "usage error.\n"
            "\n"
-           "Commands:\n"
-           "  devices   list the OpenCL devices (index, platform, device, type, compute units,\n"
-           "            global memory)\n"
-           "  sweep     step time and accuracy over particle counts, one row per (method, count)\n"
-           "  pareto    step time against error at one count: radius 1..6 x {full, incremental\n"
-           "            passes 1, incremental passes 2}, plus the exact uniform grid as reference\n"
-           "  skip      what skipping buys: each case's step time on the unskipped and on the\n"
-           "            skipping path, from the same state, and whether both end alike\n"
-           "  stress    numerical stability and bad input: one pass/fail row per scenario,\n"
-           "            integrator and dimension\n"
-           "  roofline  this device's ceilings: a streaming kernel's GB/s and an arithmetic\n"
-           "            kernel's GFLOP/s\n"
-           "\n"
-           "Common options (sweep, pareto, skip, stress unless said):\n"
-           "  --device SPEC       device index, or a case-insensitive part of its platform or\n"
-           "                      device name (default: $NGRID_DEVICE, else the first GPU,\n"
-           "                      else the first device; see 'ngrid-bench devices')\n"
-           "  --dims 2|3          dimensions (default 3; stress: both unless given)\n"
-           "  --scene NAME        paper|random|clustered|dam (default paper; sweep, pareto)\n"
-           "  --steps N           timed steps per row, each waited for (default %d; not stress)\n"
-           "  --warmup N          untimed steps before them (default %d; not stress)\n"
-           "  --seed N            scene seed (default 1)\n"
-           "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's; stress:\n"
-           "                      all three unless given)\n"
-           "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
-           "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
-           "  -h, --help          this text\n"
-           "  --version           bench and library versions\n"
-           "\n",
-           DEFAULT_STEPS, DEFAULT_WARMUP);
-    printf("sweep options:\n"
-           "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
-           "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
-           "  --radius R          neighborhood-grid radius r, 1..8 (default 2, the library's;\n"
-           "                      the paper's Table 1 used 4)\n"
-           "  --sort S            full|incremental (default full, the paper's)\n"
-           "  --passes K          odd-even passes per axis per step with --sort incremental\n"
-           "                      (default 1)\n"
-           "  --table1            write the paper's Table 1 instead: particles,uniform_grid_ms,\n"
-           "                      neighborhood_grid_ms,speedup,contact_recall (runs ug and ng)\n"
-           "\n"
-           "pareto options:\n"
-           "  --particles N       particle count (default 65536)\n"
-           "  pareto sets method, radius, sort and passes itself, so --method, --radius,\n"
-           "  --sort and --passes are refused; its columns are sweep's plus\n"
-           "  energy_drift,max_penetration.\n"
-           "\n");
+           "Commands:\n");
+    bench_print_commands();
+    printf(
+        "\n"
+        "Common options (sweep, pareto, skip, stress, track unless said):\n"
+        "  --device SPEC       device index, or a case-insensitive part of its platform or\n"
+        "                      device name (default: $NGRID_DEVICE, else the first GPU,\n"
+        "                      else the first device; see 'ngrid-bench devices')\n"
+        "  --dims 2|3          dimensions (default 3; stress: both unless given)\n"
+        "  --scene NAME        paper|random|clustered|dam (default paper; sweep, pareto, track)\n"
+        "  --box scaled|fixed  scaled (default): the box grows with the count so that every\n"
+        "                      scene fills the same share of it at every N: [-b, b] per axis,\n"
+        "                      b = s * 2R with s the smallest integer with s^dims >= N (the\n"
+        "                      paper block's side; R the particle radius, 1/64 in 3D, 1/512\n"
+        "                      in 2D), so the paper block fills 1/8 of the box in 3D (1/4 in\n"
+        "                      2D) as at 32,768 in [-1, 1]^3; the collider scales by b; the\n"
+        "                      other scenes use the paper scene's box. fixed: the [-1, 1] box\n"
+        "                      of the NVIDIA sample\n"
+        "  --steps N           timed steps per row, each waited for (default %d; track: the\n"
+        "                      run's steps, default %d; not stress)\n"
+        "  --warmup N          untimed steps before them (default %d: the timed window is\n"
+        "                      the paper block's collapse, its kinetic energy near its peak\n"
+        "                      at every count in the scaled box; not stress, track)\n"
+        "  --tail N            untimed steps after them, still sampled (default %d: the run\n"
+        "                      ends at step 500, the pile settled; sweep, pareto, skip)\n"
+        "  --sample-every K    steps between samples of the exact comparison over the whole\n"
+        "                      run, warm-up included (default %d; stress: see below). Samples\n"
+        "                      are taken between steps, outside the timed window\n"
+        "  --seed N            scene seed (default 1)\n"
+        "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's; stress:\n"
+        "                      all three unless given)\n"
+        "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
+        "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
+        "  -h, --help          this text\n"
+        "  --version           bench and library versions\n"
+        "\n",
+        DEFAULT_STEPS, DEFAULT_TRACK_STEPS, DEFAULT_WARMUP, DEFAULT_TAIL, DEFAULT_SAMPLE_EVERY);
+    printf(
+        "Neighborhood-grid options (sweep, skip, stress, track; pareto: --lattice only):\n"
+        "  --radius R          a fixed radius r, 1..8 (sets the recall target 0 unless\n"
+        "                      --recall-target is given). Default: the library's (r = 2 to\n"
+        "                      start, adapted to its recall target); the paper's Table 1 used 4\n"
+        "  --recall-target X   NGRID_PARAM_RECALL_TARGET, 0..1: the estimated recall the\n"
+        "                      library keeps by adapting r (0: a fixed r; default: the\n"
+        "                      library's, 0.99)\n"
+        "  --lattice L         auto|cubic: NGRID_PARAM_LATTICE (default: the library's, auto)\n"
+        "  --sort S            full|incremental (default full, the paper's)\n"
+        "  --passes K          odd-even passes per axis per step with --sort incremental\n"
+        "                      (default 1)\n"
+        "\n"
+        "sweep options:\n"
+        "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
+        "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
+        "  --table1            write the paper's Table 1 instead: particles,uniform_grid_ms,\n"
+        "                      neighborhood_grid_ms,speedup,contact_recall, then the\n"
+        "                      neighborhood grid's recall_min,recall_mean,penetration_max,\n"
+        "                      force_error_mean,samples, and box,radius_cells,recall_target,\n"
+        "                      radius_chosen,fallback_steps,ug_penetration_max. Runs ug once\n"
+        "                      per count and ng twice, one row each: at the options' setting\n"
+        "                      (the library's defaults) and at the paper's fixed r = 4; with\n"
+        "                      --radius only at that radius\n"
+        "  Long-format columns (sweep, pareto) end, after the subcommand's own, with the\n"
+        "  run-long ones: recall_min,recall_mean (contact recall over the samples where it is\n"
+        "  defined, i.e. the state has contacts), penetration_max (R), force_error_mean,\n"
+        "  samples (the count recall_min/mean are over), box, radius_chosen (NG_RADIUS at the\n"
+        "  end), fallback_steps (steps the library ran its exact fallback), recall_target,\n"
+        "  lattice (read back from the sim; '-' without a lattice), warmup, tail, sample_every,\n"
+        "  box_half (b), scene_fill (the scene's bounding box over the box, by volume, at the\n"
+        "  start), ke_timed_start,ke_timed_end (kinetic energy at the timed window's ends:\n"
+        "  is it moving?).\n"
+        "\n"
+        "pareto options:\n"
+        "  --particles N       particle count (default %u)\n"
+        "  Rows: the exact uniform grid; r = 1..6 x {full, incremental passes 1, 2} at a\n"
+        "  fixed radius (recall target 0); the library's defaults (recall_target 0.99 and\n"
+        "  an adaptive radius in the row; label 'r=default'). pareto sets method, radius,\n"
+        "  sort, passes and recall target itself, so --method, --radius, --sort, --passes\n"
+        "  and --recall-target are refused; its columns are sweep's, then\n"
+        "  energy_drift,max_penetration over the timed steps, then the run-long ones.\n"
+        "  Read its frontier by recall_min.\n"
+        "\n"
+        "track options:\n"
+        "  --particles N       particle count (default %u)\n"
+        "  --method M          ng|ug|brute|both (default both), one run each\n"
+        "  One row per sampled step (0, every --sample-every, the last): format_version,\n"
+        "  lib_version,device,scene,dims,method,particles,radius_cells,sort,passes,\n"
+        "  integrator,box, then step,recall,penetration,kinetic_energy,ms_step (mean wall\n"
+        "  ms per step, each drained, since the previous sample; empty at step 0),\n"
+        "  recall_estimate (the library's own, empty before its first check),radius (in\n"
+        "  use),fallback_steps.\n"
+        "\n",
+        DEFAULT_PARETO_PARTICLES, DEFAULT_TRACK_PARTICLES);
     printf("skip options:\n"
            "  --particles N       particle count (default 65536)\n"
-           "  --radius R          neighborhood-grid radius (default 2)\n"
+           "  --radius R, --recall-target X, --lattice L   as for sweep\n"
            "  --passes K          the settled pile's incremental passes (default 1)\n"
            "  --dims N            dims of every case but 2d_vs_3d (always 2D against 3D)\n"
            "  Columns: case,particles,ms_generic,ms_specialized,speedup,identical, then\n"
            "  ms_organize_generic,ms_organize_specialized (device ms of the organize phase),\n"
            "  recall_generic,recall_specialized, compare (the rule identical follows),\n"
-           "  max_abs_diff (largest |difference| of the final positions and velocities), detail.\n"
+           "  max_abs_diff (largest |difference| of the final positions and velocities), detail,\n"
+           "  recall_min_generic,recall_min_specialized,penetration_max_generic,\n"
+           "  penetration_max_specialized (run-long, as sweep's), samples, box.\n"
            "  speedup = ms_generic / ms_specialized. All cases run the neighborhood grid, timed\n"
            "  as sweep times them (warm-up untimed, median wall ms per drained step).\n"
            "  Cases:\n"
@@ -545,7 +650,8 @@ void bench_print_help(void) {
            "  physics at every dt: the physical integrators keep their values and EULER gets\n"
            "  them times dt, so all three integrate the same system.\n"
            "  Scenarios (rows per dims, and per integrator except the last two):\n",
-           DEFAULT_STRESS_PARTICLES, DEFAULT_LONG_STEPS, DEFAULT_SWEEP_STEPS, DEFAULT_SAMPLE_EVERY);
+           DEFAULT_STRESS_PARTICLES, DEFAULT_LONG_STEPS, DEFAULT_SWEEP_STEPS,
+           DEFAULT_STRESS_SAMPLE_EVERY);
     fputs(""
           "    long_run        paper scene, --long-steps steps: penetration < 0.5 R and total\n"
           "                    energy <= E_0 + 1% of |E_0| at every sample\n"
@@ -587,15 +693,20 @@ void bench_print_help(void) {
            "\n",
            DEFAULT_ROOFLINE_MIB, DEFAULT_ROOFLINE_STEPS, DEFAULT_ROOFLINE_WARMUP);
     printf("Times are wall ms per step with the queue drained (median and min over the timed\n"
-           "steps) and device phase medians. Recall and force error are measured against the\n"
-           "exact method at the end of the timed steps. A method or metric this library build\n"
-           "does not support is reported on stderr; its rows are left out, its fields empty.\n"
+           "steps, which follow --warmup untimed ones) and device phase medians.\n"
+           "contact_recall and force_rel_error are measured against the exact method at the\n"
+           "end of the timed steps; the run-long columns over samples every --sample-every\n"
+           "steps of the whole run (each an exact search, never timed). Exact methods give\n"
+           "recall 1. A method or metric this library build does not support is reported on\n"
+           "stderr; its rows are left out, its fields empty.\n"
            "\n"
            "Examples:\n"
            "  ngrid-bench devices\n"
            "  ngrid-bench sweep --csv sweep.csv\n"
-           "  ngrid-bench sweep --table1 --radius 4     # the paper's Table 1 setting\n"
+           "  ngrid-bench sweep --table1 --csv table1.csv  # library defaults and r = 4\n"
+           "  ngrid-bench sweep --box fixed --radius 4  # the paper's box and radius\n"
            "  ngrid-bench pareto --particles 65536 --csv pareto.csv\n"
+           "  ngrid-bench track --particles 32768 --csv track.csv\n"
            "  ngrid-bench skip --csv skip.csv\n"
            "  ngrid-bench stress --csv stress.csv       # exit 1 if a row fails\n"
            "  ngrid-bench roofline --csv roofline.csv\n");

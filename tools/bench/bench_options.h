@@ -11,6 +11,8 @@
 #define BENCH_CMD_SKIP 3
 #define BENCH_CMD_STRESS 4
 #define BENCH_CMD_ROOFLINE 5
+#define BENCH_CMD_TRACK 6
+#define BENCH_CMD_COUNT 7
 
 /* What bench_options_parse found: run, or answer --help / --version, or stop
  * on a usage error (already reported on stderr). */
@@ -29,10 +31,11 @@ typedef struct bench_options {
     int scene;  /* NGRID_SCENE_* */
     int steps;  /* timed steps per row */
     int warmup; /* untimed steps before them */
+    int tail;   /* untimed steps after them, still sampled */
     uint64_t seed;
     int methods[BENCH_MAX_METHODS]; /* NGRID_METHOD_*, in run order */
     int method_count;
-    int radius;     /* NGRID_PARAM_NG_RADIUS */
+    int radius;     /* NGRID_PARAM_NG_RADIUS, with radius_given */
     int sort;       /* NGRID_SORT_* */
     int passes;     /* NGRID_PARAM_SORT_PASSES */
     int integrator; /* NGRID_INTEGRATOR_* */
@@ -46,9 +49,14 @@ typedef struct bench_options {
     int integrator_given;  /* --integrator was given (stress: else all three) */
     int long_steps;        /* stress --long-steps */
     int sweep_steps;       /* stress --sweep-steps */
-    int sample_every;      /* stress --sample-every */
+    int sample_every;      /* --sample-every: steps between the exact comparisons */
     const char *scenarios; /* stress --scenarios: names, comma-separated; NULL = all */
     int mib;               /* roofline --mib: MiB per triad buffer */
+    int box;               /* --box: SCENE_BOX_* */
+    int radius_given;      /* --radius was given: a fixed radius */
+    double recall_target;  /* --recall-target, with recall_target_given */
+    int recall_target_given;
+    int lattice; /* --lattice: NGRID_LATTICE_*; 0 leaves the library's default */
 } bench_options;
 
 /* Fills opt with the defaults of `command`, then parses argv[0..argc-1] (the
@@ -64,9 +72,16 @@ const char *bench_method_name(int method);
 const char *bench_scene_name(int scene);
 const char *bench_sort_name(int sort);
 const char *bench_integrator_name(int integrator);
+const char *bench_lattice_name(int lattice);
 
 /* BENCH_CMD_* of a subcommand name, or -1. */
 int bench_command_lookup(const char *name);
+
+/* The subcommand names as "a, b, c or d" (the usage errors'). */
+const char *bench_command_list(void);
+
+/* Their one-paragraph summaries, as --help lists them. */
+void bench_print_commands(void);
 
 /* The --help text. */
 void bench_print_help(void);

@@ -1,17 +1,20 @@
-/* ngrid-bench pareto: step time against error at one particle count, over
- * the neighborhood grid's radius and sort schedule, with the exact uniform
- * grid as the reference row. */
+/* ngrid-bench pareto: step time against run-long error at one particle
+ * count, over the neighborhood grid's radius and sort schedule at a fixed
+ * radius, the library's own defaults (its adaptive radius), and the exact
+ * uniform grid as the reference row. */
 #include "bench.h"
 
 #include <stdio.h>
 
 #define PARETO_MIN_RADIUS 1
 #define PARETO_MAX_RADIUS 6
-#define PARETO_ROWS (1 + 3 * (PARETO_MAX_RADIUS - PARETO_MIN_RADIUS + 1))
+#define PARETO_ROWS (2 + 3 * (PARETO_MAX_RADIUS - PARETO_MIN_RADIUS + 1))
 
 static const char pareto_extra_columns[] = ",energy_drift,max_penetration";
 
-/* The reference row first, then for each radius: full, incremental 1, 2. */
+/* The reference row first, then for each radius (recall target 0: fixed):
+ * full, incremental 1, 2; last, the library's defaults (no radius, recall
+ * target or lattice set; the full sort), told apart by its recall_target. */
 static int pareto_configs(const bench_options *opt, bench_config *cfgs) {
     static const int sorts[3] = {NGRID_SORT_FULL, NGRID_SORT_INCREMENTAL, NGRID_SORT_INCREMENTAL};
     static const int passes[3] = {1, 1, 2};
@@ -22,10 +25,16 @@ static int pareto_configs(const bench_options *opt, bench_config *cfgs) {
             bench_config *c = &cfgs[n++];
             *c = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
             c->radius = r;
+            c->set_radius = 1;
+            c->recall_target = 0.0;
+            c->target_implied = 1;
             c->sort = sorts[k];
             c->passes = passes[k];
         }
     }
+    cfgs[n] = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
+    cfgs[n].lattice = 0;
+    n++;
     for (k = 0; k < n; k++)
         cfgs[k].energy = 1;
     return n;
@@ -36,13 +45,14 @@ int bench_pareto_main(const bench_options *opt) {
     bench_session s;
     double work = 0.0;
     int n = pareto_configs(opt, cfgs), i;
-    char header[512];
+    char header[1024];
 
     if (bench_session_open(&s, opt) != 0) return 1;
     for (i = 0; i < n; i++)
         work += bench_config_work(&cfgs[i]);
     bench_progress_begin(&s.progress, opt->quiet, n, work);
-    snprintf(header, sizeof(header), "%s%s", bench_sweep_columns, pareto_extra_columns);
+    snprintf(header, sizeof(header), "%s%s%s", bench_sweep_columns, pareto_extra_columns,
+             bench_run_long_columns);
     bench_csv_header(&s.csv, header);
     for (i = 0; i < n; i++) {
         bench_result res;
@@ -52,6 +62,7 @@ int bench_pareto_main(const bench_options *opt) {
         bench_sweep_fields(&s, &cfgs[i], &res);
         bench_metric_field(&s.csv, &res.energy_drift, BENCH_ERROR_DIGITS);
         bench_metric_field(&s.csv, &res.max_penetration, BENCH_ERROR_DIGITS);
+        bench_run_long_fields(&s, &cfgs[i], &res);
         bench_csv_end_row(&s.csv);
         s.rows_written++;
     }

@@ -2,17 +2,11 @@
 #ifndef NGRID_BENCH_RUN_H
 #define NGRID_BENCH_RUN_H
 
+#include "bench_sample.h"
 #include "bench_session.h"
 
 #include <stddef.h>
 #include <stdint.h>
-
-/* One measured value; status is NGRID_OK when value holds, else the reason it
- * is unavailable (its CSV field is left empty). */
-typedef struct bench_metric {
-    int status;
-    double value;
-} bench_metric;
 
 /* A row's own set-up, after the scene is loaded and before the warm-up (more
  * parameters, a state to write), or its own look at the final state after the
@@ -21,16 +15,24 @@ typedef struct bench_metric {
 typedef int (*bench_hook)(ngrid_sim *sim, void *user, char *what, size_t cap);
 
 typedef struct bench_config {
-    int method; /* NGRID_METHOD_* */
-    int radius; /* the neighborhood grid's; ignored by the other methods */
+    int method;     /* NGRID_METHOD_* */
+    int radius;     /* the neighborhood grid's, with set_radius; ignored by the other methods */
+    int set_radius; /* 0: the library's default radius (which it may adapt) */
     int sort;
-    int passes; /* used with NGRID_SORT_INCREMENTAL */
+    int passes;           /* used with NGRID_SORT_INCREMENTAL */
+    int lattice;          /* NGRID_LATTICE_*; 0: the library's default */
+    double recall_target; /* >= 0: NGRID_PARAM_RECALL_TARGET; < 0: the library's default */
+    int target_implied;   /* recall_target is the 0 a fixed --radius implies, not asked */
     int integrator;
     int dims;
     int scene;
     uint32_t particles;
-    int steps;
-    int warmup;
+    int box;          /* SCENE_BOX_* */
+    double box_half;  /* > 0: this box half-width instead of the rule's */
+    int steps;        /* timed steps, after the warm-up */
+    int warmup;       /* untimed steps after the scene's load */
+    int tail;         /* untimed steps after the timed ones, still sampled */
+    int sample_every; /* steps between samples of the exact comparison (whole run) */
     uint64_t seed;
     int energy;         /* also measure energy_drift and max_penetration */
     bench_hook prepare; /* optional, see bench_hook */
@@ -47,8 +49,20 @@ typedef struct bench_config {
 typedef struct bench_result {
     double ms_step_median, ms_step_min;       /* wall time, queue drained */
     bench_metric ms_phase[BENCH_PHASE_COUNT]; /* device time medians */
+    /* At the end of the timed steps. */
     bench_metric contact_recall, force_rel_error, contacts_per_particle;
     bench_metric energy_drift, max_penetration; /* with config.energy */
+    /* Over the whole run's samples (step 0, every sample_every, the last). */
+    bench_metric recall_min, recall_mean, penetration_max, force_error_mean;
+    int samples; /* the samples with a defined recall (what recall_min/mean are over) */
+    /* The lattice's settings: the radius before the first step and after the
+     * last (the library may adapt it), the steps it ran the exact fallback,
+     * the recall target and lattice shape in use (read back). */
+    int64_t radius_start;
+    bench_metric radius_chosen, fallback_steps, recall_target, lattice;
+    double box_half;               /* the box is [-box_half, box_half] per axis */
+    bench_metric scene_fill;       /* the scene's bounding box / the box, by volume, at the start */
+    bench_metric ke_start, ke_end; /* kinetic energy at the timed window's ends */
 } bench_result;
 
 #define BENCH_RUN_OK 0
@@ -67,12 +81,19 @@ void bench_config_label(const bench_config *cfg, int detailed, char *buf, size_t
 /* The row's expected cost in arbitrary units, to estimate the time left. */
 double bench_config_work(const bench_config *cfg);
 
-/* Creates the sim of cfg, sets its method, lattice and integrator parameters,
- * loads the scene and runs cfg->prepare: what bench_run does before its
+/* Creates the sim of cfg, sets its method, lattice and integrator parameters
+ * and its box, loads the scene and runs cfg->prepare: what bench_run does before its
  * warm-up, for a subcommand that steps the sim its own way. *out is the sim
  * (destroy it) or NULL; on failure what[cap] names the call that failed. */
 int bench_sim_open(bench_session *s, const bench_config *cfg, ngrid_sim **out, char *what,
                    size_t cap);
+
+/* The lattice's radius in use (NG_RADIUS, which the library may adapt) and
+ * the steps it ran the exact fallback, on sim now; a method without a lattice
+ * gets status STATE in both, a value this library build lacks UNSUPPORTED or
+ * INVALID_ARG (said once). Returns an NGRID status, naming a failure in what. */
+int bench_lattice_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *radius,
+                      bench_metric *fallback, char *what, size_t cap);
 
 /* Reports a row that could not be produced because `what` returned status
  * (not NGRID_OK): UNSUPPORTED is a skip, said once per method and reason;
@@ -84,7 +105,9 @@ int bench_run_not_produced(bench_session *s, int method, const char *label, int 
 
 /* Runs one row: create the sim, set its parameters, load the scene, warm-up
  * steps untimed, then timed steps one at a time each drained with
- * ngrid_sim_finish, then the accuracy metrics on the final state, then
+ * ngrid_sim_finish, then tail steps untimed, sampling the exact comparison at
+ * step 0, every sample_every steps of the whole run, at the end of the timed
+ * steps and at the run's end (between steps, outside the timed window), then
  * cfg->inspect if set. Shows
  * progress under `label`; on SKIPPED or FAILED says why on stderr and records
  * the row as not produced. */

@@ -6,6 +6,8 @@
  * ended in the same state. */
 #include "bench.h"
 
+#include "scene_box.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -13,7 +15,9 @@
 
 static const char skip_columns[] =
     "case,particles,ms_generic,ms_specialized,speedup,identical,ms_organize_generic,"
-    "ms_organize_specialized,recall_generic,recall_specialized,compare,max_abs_diff,detail";
+    "ms_organize_specialized,recall_generic,recall_specialized,compare,max_abs_diff,detail,"
+    "recall_min_generic,recall_min_specialized,penetration_max_generic,"
+    "penetration_max_specialized,samples,box";
 
 /* Two sorts may reach different, equally sorted lattices, so the sort cases
  * compare what the sort is for: the contacts found. */
@@ -195,7 +199,7 @@ static struct comparison compare_states(const struct run_state *a, const struct 
 
 /* A config's progress weight for `steps` steps. */
 static double work_of_steps(const bench_config *cfg, int steps) {
-    return bench_config_work(cfg) / (double)(cfg->steps + cfg->warmup) * (double)steps;
+    return bench_config_work(cfg) / (double)(cfg->warmup + cfg->steps + cfg->tail) * (double)steps;
 }
 
 /* ---- Rows ------------------------------------------------------------- */
@@ -249,6 +253,12 @@ static void write_row(bench_session *s, const char *name, const struct skip_run 
     bench_csv_token(w, rule);
     bench_csv_real(w, c->max_diff, BENCH_DIGITS);
     bench_csv_text(w, detail);
+    bench_metric_field(w, &g->res.recall_min, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &p->res.recall_min, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &g->res.penetration_max, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &p->res.penetration_max, BENCH_ERROR_DIGITS);
+    bench_csv_int(w, g->res.samples);
+    bench_csv_token(w, scene_box_name(g->cfg.box));
     bench_csv_end_row(w);
     s->rows_written++;
 }
@@ -303,9 +313,10 @@ done:
     run_state_free(&p.rs);
 }
 
-/* The paper scene's initial state in dims (its positions; velocities zero). */
+/* The paper scene's initial state in dims (its positions; velocities zero),
+ * its particle radius and its box's half-width. */
 static int scene_state(bench_session *s, const bench_options *opt, int dims, float **pos,
-                       double *radius) {
+                       double *radius, double *half) {
     bench_config cfg =
         bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
     ngrid_sim *sim = NULL;
@@ -325,6 +336,10 @@ static int scene_state(bench_session *s, const bench_options *opt, int dims, flo
         snprintf(what, sizeof(what), "reading the 2D particle radius");
         status = ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, radius);
     }
+    if (status == NGRID_OK) {
+        snprintf(what, sizeof(what), "reading the 2D box");
+        status = ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, half);
+    }
     if (status != NGRID_OK) bench_run_not_produced(s, cfg.method, "2d_vs_3d scene", status, what);
     ngrid_sim_destroy(sim);
     return status;
@@ -333,7 +348,7 @@ static int scene_state(bench_session *s, const bench_options *opt, int dims, flo
 static void flat_case(bench_session *s, const bench_options *opt) {
     struct skip_run g, p;
     float *pos = NULL;
-    double radius = 0.0;
+    double radius = 0.0, half = 0.0;
     char label[96];
     int g_ok = skip_run_init(&g, opt, 3, NGRID_SCENE_PAPER) == 0;
     int p_ok = skip_run_init(&p, opt, 2, NGRID_SCENE_PAPER) == 0;
@@ -342,7 +357,9 @@ static void flat_case(bench_session *s, const bench_options *opt) {
         s->runs_failed++;
         goto done;
     }
-    if (scene_state(s, opt, 2, &pos, &radius) != NGRID_OK) goto done;
+    if (scene_state(s, opt, 2, &pos, &radius, &half) != NGRID_OK) goto done;
+    /* The 3D sim runs the 2D scene in the 2D sim's box (and collider). */
+    g.cfg.box_half = half;
     g.rs.init_pos = p.rs.init_pos = pos;
     g.rs.init_dims = p.rs.init_dims = 2;
     g.rs.radius = radius;

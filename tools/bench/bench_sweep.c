@@ -2,6 +2,8 @@
  * form, or the paper's Table 1 in wide form (--table1). */
 #include "bench.h"
 
+#include "scene_box.h"
+
 #include <string.h>
 
 const char bench_sweep_columns[] =
@@ -9,14 +11,60 @@ const char bench_sweep_columns[] =
     "integrator,steps,ms_step_median,ms_step_min,ms_organize,ms_gather,ms_integrate,"
     "contact_recall,force_rel_error,contacts_per_particle";
 
+/* The paper's own columns, then the run-long ones of the neighborhood grid's
+ * row (and the exact grid's penetration beside them). */
 static const char table1_columns[] =
-    "particles,uniform_grid_ms,neighborhood_grid_ms,speedup,contact_recall";
+    "particles,uniform_grid_ms,neighborhood_grid_ms,speedup,contact_recall,recall_min,"
+    "recall_mean,penetration_max,force_error_mean,samples,box,radius_cells,recall_target,"
+    "radius_chosen,fallback_steps,ug_penetration_max";
+
+/* The paper ran its Table 1 at this radius. */
+#define TABLE1_PAPER_RADIUS 4
+
+/* Appended in format_version 2 (BENCH.md), after any subcommand columns. */
+const char bench_run_long_columns[] =
+    ",recall_min,recall_mean,penetration_max,force_error_mean,samples,box,radius_chosen,"
+    "fallback_steps,recall_target,lattice,warmup,tail,sample_every,box_half,scene_fill,"
+    "ke_timed_start,ke_timed_end";
 
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits) {
     if (m->status == NGRID_OK)
         bench_csv_real(w, m->value, digits);
     else
         bench_csv_empty(w);
+}
+
+void bench_lattice_field(bench_csv *w, int method, const bench_metric *m, int digits) {
+    if (!bench_method_has_lattice(method))
+        bench_csv_token(w, "-");
+    else
+        bench_metric_field(w, m, digits);
+}
+
+void bench_run_long_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
+    bench_csv *w = &s->csv;
+    bench_metric_field(w, &res->recall_min, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &res->recall_mean, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &res->penetration_max, BENCH_ERROR_DIGITS);
+    bench_metric_field(w, &res->force_error_mean, BENCH_ERROR_DIGITS);
+    bench_csv_int(w, res->samples);
+    bench_csv_token(w, scene_box_name(cfg->box));
+    bench_lattice_field(w, cfg->method, &res->radius_chosen, BENCH_DIGITS);
+    bench_lattice_field(w, cfg->method, &res->fallback_steps, BENCH_DIGITS);
+    bench_lattice_field(w, cfg->method, &res->recall_target, BENCH_DIGITS);
+    if (!bench_method_has_lattice(cfg->method))
+        bench_csv_token(w, "-");
+    else if (res->lattice.status == NGRID_OK)
+        bench_csv_token(w, bench_lattice_name((int)res->lattice.value));
+    else
+        bench_csv_empty(w);
+    bench_csv_int(w, cfg->warmup);
+    bench_csv_int(w, cfg->tail);
+    bench_csv_int(w, cfg->sample_every);
+    bench_csv_real(w, res->box_half, BENCH_DIGITS);
+    bench_metric_field(w, &res->scene_fill, BENCH_DIGITS);
+    bench_metric_field(w, &res->ke_start, BENCH_DIGITS);
+    bench_metric_field(w, &res->ke_end, BENCH_DIGITS);
 }
 
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
@@ -29,8 +77,9 @@ void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_r
     bench_csv_int(w, cfg->dims);
     bench_csv_token(w, bench_method_name(cfg->method));
     bench_csv_int(w, cfg->particles);
+    /* The radius the run started with: the one asked, or the library's. */
     if (lattice)
-        bench_csv_int(w, cfg->radius);
+        bench_csv_int(w, res->radius_start);
     else
         bench_csv_token(w, "-");
     bench_csv_token(w, lattice ? bench_sort_name(cfg->sort) : "-");
@@ -63,63 +112,127 @@ static void long_rows(bench_session *s, const bench_options *opt, uint32_t parti
         bench_result res;
         if (run_one(s, &cfg, &res) != BENCH_RUN_OK) continue;
         bench_sweep_fields(s, &cfg, &res);
+        bench_run_long_fields(s, &cfg, &res);
         bench_csv_end_row(&s->csv);
         s->rows_written++;
     }
 }
 
+/* Table 1's neighborhood-grid settings: those the options give (the
+ * library's defaults unless --radius or --recall-target), and beside them
+ * the paper's fixed radius, unless a radius was asked for. */
+static int table1_ng_configs(const bench_options *opt, uint32_t particles, bench_config *cfgs) {
+    int n = 0;
+    cfgs[n++] = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, particles);
+    if (!opt->radius_given) {
+        bench_config *c = &cfgs[n++];
+        *c = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, particles);
+        c->radius = TABLE1_PAPER_RADIUS;
+        c->set_radius = 1;
+        c->recall_target = 0.0;
+        c->target_implied = 1;
+    }
+    return n;
+}
+
 /* One Table 1 row; a method that could not run leaves its fields (and the
  * speedup) empty. */
-static void table1_row(bench_session *s, const bench_options *opt, uint32_t particles) {
-    bench_config ug = bench_config_from_options(opt, NGRID_METHOD_UNIFORM_GRID, particles);
-    bench_config ng = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, particles);
-    bench_result ug_res, ng_res;
-    int ug_ok = run_one(s, &ug, &ug_res) == BENCH_RUN_OK;
-    int ng_ok = run_one(s, &ng, &ng_res) == BENCH_RUN_OK;
+static void table1_row(bench_session *s, const bench_config *ng, const bench_result *ng_res,
+                       int ng_ok, const bench_result *ug_res, int ug_ok) {
     bench_csv *w = &s->csv;
-
     if (!ug_ok && !ng_ok) return;
-    bench_csv_int(w, particles);
+    bench_csv_int(w, ng->particles);
     if (ug_ok)
-        bench_csv_real(w, ug_res.ms_step_median, BENCH_DIGITS);
+        bench_csv_real(w, ug_res->ms_step_median, BENCH_DIGITS);
     else
         bench_csv_empty(w);
     if (ng_ok)
-        bench_csv_real(w, ng_res.ms_step_median, BENCH_DIGITS);
+        bench_csv_real(w, ng_res->ms_step_median, BENCH_DIGITS);
     else
         bench_csv_empty(w);
     if (ug_ok && ng_ok)
-        bench_csv_real(w, ug_res.ms_step_median / ng_res.ms_step_median, BENCH_DIGITS);
+        bench_csv_real(w, ug_res->ms_step_median / ng_res->ms_step_median, BENCH_DIGITS);
     else
         bench_csv_empty(w);
-    if (ng_ok)
-        bench_metric_field(w, &ng_res.contact_recall, BENCH_ERROR_DIGITS);
+    if (ng_ok) {
+        bench_metric_field(w, &ng_res->contact_recall, BENCH_ERROR_DIGITS);
+        bench_metric_field(w, &ng_res->recall_min, BENCH_ERROR_DIGITS);
+        bench_metric_field(w, &ng_res->recall_mean, BENCH_ERROR_DIGITS);
+        bench_metric_field(w, &ng_res->penetration_max, BENCH_ERROR_DIGITS);
+        bench_metric_field(w, &ng_res->force_error_mean, BENCH_ERROR_DIGITS);
+        bench_csv_int(w, ng_res->samples);
+    } else {
+        int k;
+        for (k = 0; k < 6; k++)
+            bench_csv_empty(w);
+    }
+    bench_csv_token(w, scene_box_name(ng->box));
+    if (ng_ok) {
+        bench_csv_int(w, ng_res->radius_start);
+        bench_metric_field(w, &ng_res->recall_target, BENCH_DIGITS);
+        bench_metric_field(w, &ng_res->radius_chosen, BENCH_DIGITS);
+        bench_metric_field(w, &ng_res->fallback_steps, BENCH_DIGITS);
+    } else {
+        int k;
+        for (k = 0; k < 4; k++)
+            bench_csv_empty(w);
+    }
+    if (ug_ok)
+        bench_metric_field(w, &ug_res->penetration_max, BENCH_ERROR_DIGITS);
     else
         bench_csv_empty(w);
     bench_csv_end_row(w);
     s->rows_written++;
 }
 
+/* The exact grid once per count, then one row per neighborhood-grid setting. */
+static void table1_rows(bench_session *s, const bench_options *opt, uint32_t particles) {
+    bench_config ug = bench_config_from_options(opt, NGRID_METHOD_UNIFORM_GRID, particles);
+    bench_config ngs[2];
+    bench_result ug_res, ng_res;
+    char label[96];
+    int n = table1_ng_configs(opt, particles, ngs), k;
+    int ug_ok = run_one(s, &ug, &ug_res) == BENCH_RUN_OK;
+    for (k = 0; k < n; k++) {
+        int ng_ok;
+        bench_config_label(&ngs[k], 1, label, sizeof(label));
+        ng_ok = bench_run(s, &ngs[k], label, &ng_res) == BENCH_RUN_OK;
+        table1_row(s, &ngs[k], &ng_res, ng_ok, &ug_res, ug_ok);
+    }
+}
+
+/* The runs of one count, for the progress estimate. */
+static int count_configs(const bench_options *opt, uint32_t particles, bench_config *cfgs) {
+    int n = 0, m;
+    if (opt->table1) {
+        cfgs[n++] = bench_config_from_options(opt, NGRID_METHOD_UNIFORM_GRID, particles);
+        return n + table1_ng_configs(opt, particles, cfgs + n);
+    }
+    for (m = 0; m < opt->method_count; m++)
+        cfgs[n++] = bench_config_from_options(opt, opt->methods[m], particles);
+    return n;
+}
+
 int bench_sweep_main(const bench_options *opt) {
-    static const int table1_methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_NEIGHBORHOOD_GRID};
-    const int *methods = opt->table1 ? table1_methods : opt->methods;
-    const int method_count = opt->table1 ? 2 : opt->method_count;
+    bench_config cfgs[BENCH_MAX_METHODS];
     bench_session s;
     double work = 0.0;
-    int c, m;
+    int c, k, runs = 0;
+    char header[1024];
 
     if (bench_session_open(&s, opt) != 0) return 1;
     for (c = 0; c < opt->count_count; c++) {
-        for (m = 0; m < method_count; m++) {
-            bench_config cfg = bench_config_from_options(opt, methods[m], opt->counts[c]);
-            work += bench_config_work(&cfg);
-        }
+        int n = count_configs(opt, opt->counts[c], cfgs);
+        for (k = 0; k < n; k++)
+            work += bench_config_work(&cfgs[k]);
+        runs += n;
     }
-    bench_progress_begin(&s.progress, opt->quiet, opt->count_count * method_count, work);
-    bench_csv_header(&s.csv, opt->table1 ? table1_columns : bench_sweep_columns);
+    bench_progress_begin(&s.progress, opt->quiet, runs, work);
+    snprintf(header, sizeof(header), "%s%s", bench_sweep_columns, bench_run_long_columns);
+    bench_csv_header(&s.csv, opt->table1 ? table1_columns : header);
     for (c = 0; c < opt->count_count; c++) {
         if (opt->table1)
-            table1_row(&s, opt, opt->counts[c]);
+            table1_rows(&s, opt, opt->counts[c]);
         else
             long_rows(&s, opt, opt->counts[c]);
     }
