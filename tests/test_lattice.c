@@ -23,15 +23,19 @@ ngt_lattice ngt_read_lattice(ngrid_context *ctx, ngrid_sim *sim) {
     ngt_lattice l;
     l.n = sim->particle_count;
     l.dims = sim->dims;
-    ngt_expected_shape(l.n, l.dims, l.shape);
-    for (int a = 0; a < 3; a++) {
-        if (sim->lattice[a] != l.shape[a]) {
-            fail_msg("n=%u dims=%u: sim lattice %ux%ux%u, expected %ux%ux%u", (unsigned)l.n,
-                     (unsigned)l.dims, (unsigned)sim->lattice[0], (unsigned)sim->lattice[1],
-                     (unsigned)sim->lattice[2], (unsigned)l.shape[0], (unsigned)l.shape[1],
-                     (unsigned)l.shape[2]);
-        }
-    }
+    uint32_t cubic[3];
+    ngt_expected_shape(l.n, l.dims, cubic);
+    NGT_OK(ctx, ngrid_sim_lattice_shape(sim, l.shape));
+    int64_t lattice = 0;
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_LATTICE, &lattice));
+    uint64_t cells = (uint64_t)l.shape[0] * l.shape[1] * l.shape[2];
+    int cubic_differs = lattice == NGRID_LATTICE_CUBIC && memcmp(cubic, l.shape, sizeof cubic);
+    if (cubic_differs || cells < l.n || cells > sim->cell_capacity ||
+        (l.dims == 2 && l.shape[2] != 1))
+        fail_msg("n=%u dims=%u lattice %d: shape %ux%ux%u (cubic %ux%ux%u, capacity %u)",
+                 (unsigned)l.n, (unsigned)l.dims, (int)lattice, (unsigned)l.shape[0],
+                 (unsigned)l.shape[1], (unsigned)l.shape[2], (unsigned)cubic[0], (unsigned)cubic[1],
+                 (unsigned)cubic[2], (unsigned)sim->cell_capacity);
     l.cells = l.shape[0] * l.shape[1] * l.shape[2];
     assert_int_equal(sim->cells, l.cells);
     l.pos4 = ngt_alloc(sizeof(float) * 4 * l.cells);

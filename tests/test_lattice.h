@@ -19,7 +19,9 @@ typedef struct ngt_lattice {
  * power of two >= n, exponents split evenly with x getting the surplus. */
 void ngt_expected_shape(uint32_t n, uint32_t dims, uint32_t shape[3]);
 
-/* Reads the sim's lattice; fails the test if its shape is not the expected one. */
+/* Reads the sim's lattice; fails the test unless its shape holds the
+ * particles within the capacity, and is the expected (cubic) one under
+ * NGRID_LATTICE_CUBIC. */
 ngt_lattice ngt_read_lattice(ngrid_context *ctx, ngrid_sim *sim);
 void ngt_free_lattice(ngt_lattice *l);
 

@@ -1,0 +1,294 @@
+/* Lattices of any shape (issue 17): the shape chosen from the extents, the
+ * full sort and the placement on odd shapes, gathers on odd shapes against
+ * brute force, and the recall check and target on a moving scene. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "test_lattice.h"
+
+static uint64_t product(const uint32_t s[3]) { return (uint64_t)s[0] * s[1] * s[2]; }
+
+/* Positions uniform in a box of the given side lengths (z ignored in 2D). */
+static float *box_positions(uint32_t n, uint32_t dims, const double side[3], uint64_t seed) {
+    float *pos = ngt_alloc(sizeof(float) * n * dims);
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t a = 0; a < dims; a++)
+            pos[(size_t)i * dims + a] = (float)(side[a] * ngt_unit(&seed));
+    return pos;
+}
+
+/* Extents to shape: cells per axis in proportion to the extents, product
+ * >= n and within the capacity, for layers, cubes and sticks. */
+static void test_shape_from_extents(void **state) {
+    (void)state;
+    static const struct {
+        uint32_t n, dims;
+        double side[3];
+        uint32_t expect[3]; /* 0: only the proportions are checked */
+    } cases[] = {
+        {32768, 3, {2.0, 0.25, 2.0}, {0, 0, 0}}, /* a collapsed layer */
+        {68921, 3, {1.0, 1.0, 1.0}, {0, 0, 0}},  /* 41^3 in a cube */
+        {4096, 3, {1.0, 1.0, 1.0}, {16, 16, 16}}, {32761, 2, {1.0, 1.0, 0.0}, {181, 181, 1}},
+        {1000, 3, {8.0, 0.001, 8.0}, {0, 1, 0}}, /* one cell thick */
+        {500, 2, {4.0, 0.5, 0.0}, {0, 0, 1}},     {7, 3, {1.0, 1.0, 1.0}, {0, 0, 0}},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        uint32_t n = cases[k].n, dims = cases[k].dims, s[3];
+        float *pos = box_positions(n, dims, cases[k].side, 7 + k);
+        uint32_t capacity = ngridi_lattice_capacity(n, dims);
+        ngridi_lattice_shape_auto(pos, n, dims, 1e-4, capacity, s);
+        free(pos);
+        assert_true(product(s) >= n);
+        assert_true(product(s) <= capacity);
+        /* Removing a cell from any axis would no longer hold n. */
+        for (uint32_t a = 0; a < dims; a++)
+            assert_true(s[a] == 1 || product(s) / s[a] * (s[a] - 1) < n);
+        if (dims == 2) assert_int_equal(s[2], 1);
+        for (uint32_t a = 0; a < 3; a++)
+            if (cases[k].expect[a]) assert_int_equal(s[a], cases[k].expect[a]);
+        /* Cell spacing within 35% across the axes wider than a cell. */
+        double lo = INFINITY, hi = 0.0;
+        for (uint32_t a = 0; a < dims; a++) {
+            if (s[a] < 4) continue;
+            double spacing = cases[k].side[a] / s[a];
+            lo = spacing < lo ? spacing : lo;
+            hi = spacing > hi ? spacing : hi;
+        }
+        if (hi > 0.0) assert_true(hi / lo < 1.35);
+    }
+    /* A few outliers far away leave the shape as it was. */
+    uint32_t n = 32768, with[3], without[3];
+    double layer[3] = {2.0, 0.25, 2.0};
+    float *pos = box_positions(n, 3, layer, 99);
+    uint32_t capacity = ngridi_lattice_capacity(n, 3);
+    ngridi_lattice_shape_auto(pos, n, 3, 1e-4, capacity, without);
+    for (uint32_t i = 0; i < 40; i++)
+        pos[(size_t)i * 997 * 3 + 1] = 50.0f; /* sprayed far above */
+    ngridi_lattice_shape_auto(pos, n, 3, 1e-4, capacity, with);
+    free(pos);
+    for (int a = 0; a < 3; a++)
+        assert_int_equal(with[a], without[a]);
+    assert_true(without[1] * 4 < without[0]);
+}
+
+/* Scrambled records in a forced shape: the device's full sort must leave
+ * every line of every axis in order, on every sort path. */
+static void sort_forced_shape(ngrid_context *ctx, uint32_t n, uint32_t dims,
+                              const uint32_t shape[3], int path, uint64_t seed) {
+    char what[96];
+    snprintf(what, sizeof what, "%ux%ux%u (n %u) path %d", (unsigned)shape[0], (unsigned)shape[1],
+             (unsigned)shape[2], (unsigned)n, path);
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims); /* no step: no check re-shapes it */
+    assert_true(product(shape) <= sim->cell_capacity);
+    float *pos = ngt_alloc(sizeof(float) * n * dims);
+    ngt_random_state(seed, n, dims, -1.0f, 1.0f, 0.0f, pos, NULL);
+    /* Ids in cell order: positions at random, nothing sorted; spare cells
+     * spread over the lattice rather than at its end. */
+    uint64_t cells = product(shape);
+    uint32_t *id_of_cell = ngt_alloc(sizeof(uint32_t) * cells);
+    for (uint64_t c = 0; c < cells; c++)
+        id_of_cell[c] = UINT32_MAX;
+    for (uint32_t i = 0; i < n; i++)
+        id_of_cell[(uint64_t)i * cells / n] = i;
+    ngridi_sim_set_sort_path(sim, path);
+    NGT_OK(ctx, ngridi_ng_upload_placed(sim, pos, NULL, shape, id_of_cell));
+    uint32_t got[3];
+    NGT_OK(ctx, ngrid_sim_lattice_shape(sim, got));
+    assert_memory_equal(got, shape, sizeof got);
+    ngt_lattice l = ngt_read_lattice(ctx, sim);
+    /* The spare cells' sentinels reach the far end of every line. */
+    ngt_check_sorted(&l, pos, what);
+    ngt_free_lattice(&l);
+    free(id_of_cell);
+    free(pos);
+    ngrid_sim_destroy(sim);
+}
+
+static void test_full_sort_odd_shapes(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    static const struct {
+        uint32_t n, dims, shape[3];
+    } cases[] = {
+        {65000, 3, {41, 41, 39}}, {100, 3, {7, 3, 5}}, {32700, 2, {181, 181, 1}},
+        {1000, 3, {40, 1, 26}},   {17, 3, {17, 1, 1}}, {3000, 2, {3, 1001, 1}},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++)
+        sort_forced_shape(ctx, cases[k].n, cases[k].dims, cases[k].shape, NGRIDI_SORT_PATH_AUTO,
+                          11 + k);
+    /* Each kernel of the full sort on a shape of odd lines. */
+    const uint32_t odd[3] = {13, 7, 11};
+    for (int path = NGRIDI_SORT_PATH_SERIAL; path <= NGRIDI_SORT_PATH_GLOBAL; path++)
+        sort_forced_shape(ctx, 1000, 3, odd, path, 40 + (uint64_t)path);
+}
+
+/* The placement by median splits is sorted as it is made: the full sort
+ * that confirms it moves nothing, and it holds every particle once. */
+static void test_placement_is_sorted(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t counts[] = {1, 100, 4097, 30000};
+    for (uint32_t dims = 2; dims <= 3; dims++) {
+        for (size_t k = 0; k < sizeof counts / sizeof counts[0]; k++) {
+            uint32_t n = counts[k];
+            ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+            NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
+            float *pos = ngt_alloc(sizeof(float) * n * dims);
+            double side[3] = {1.5, 0.2, 0.9};
+            float *layer = box_positions(n, dims, side, 5 + k);
+            memcpy(pos, layer, sizeof(float) * n * dims);
+            free(layer);
+            NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
+            assert_int_equal(sim->sort_rounds, 1);
+            ngt_lattice l = ngt_read_lattice(ctx, sim);
+            ngt_check_sorted(&l, pos, "median-split placement");
+            ngt_free_lattice(&l);
+            free(pos);
+            ngrid_sim_destroy(sim);
+        }
+    }
+}
+
+/* A window that covers the whole lattice finds every contact: on odd shapes
+ * both gather kernels must give brute force's counts exactly. */
+static void test_gather_odd_shapes_equals_brute(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    static const struct {
+        uint32_t n, dims, shape[3];
+    } cases[] = {{100, 3, {7, 3, 5}}, {60, 2, {13, 5, 1}}, {17, 3, {17, 1, 1}}};
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; k++) {
+        uint32_t n = cases[k].n, dims = cases[k].dims;
+        for (int path = NGRIDI_GATHER_PATH_CELLS; path <= NGRIDI_GATHER_PATH_ROWS; path++) {
+            /* Cubic and a fixed radius: no check re-shapes the forced lattice. */
+            ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+            NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LATTICE, NGRID_LATTICE_CUBIC));
+            NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
+            NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 8));
+            ngt_freeze_physics(ctx, sim);
+            ngridi_sim_set_gather_path(sim, path);
+            float radius = ngt_radius(sim);
+            float *pos = ngt_alloc(sizeof(float) * n * dims);
+            ngt_dense_positions(n, dims, radius, 6.0, 21 + k, pos);
+            uint64_t cells = product(cases[k].shape);
+            uint32_t *id_of_cell = ngt_alloc(sizeof(uint32_t) * cells);
+            NGT_OK(ctx, ngridi_lattice_place(pos, n, dims, cases[k].shape, id_of_cell));
+            NGT_OK(ctx, ngridi_ng_upload_placed(sim, pos, NULL, cases[k].shape, id_of_cell));
+            NGT_OK(ctx, ngrid_sim_step(sim, 1));
+            uint32_t *got = ngt_alloc(sizeof(uint32_t) * n),
+                     *want = ngt_alloc(sizeof(uint32_t) * n);
+            NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, got, n));
+            ngt_brute_counts(pos, n, dims, radius, want);
+            assert_true(ngt_sum_counts(want, n) > 0);
+            assert_memory_equal(got, want, sizeof(uint32_t) * n);
+            free(got);
+            free(want);
+            free(id_of_cell);
+            free(pos);
+            ngrid_sim_destroy(sim);
+        }
+    }
+}
+
+static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
+    double v = 0.0;
+    NGT_OK(ctx, ngrid_sim_measure(sim, which, &v));
+    return v;
+}
+
+/* The default configuration on a collapsing block: the recall target holds
+ * against the exact search at every sample, the estimate tracks it, and the
+ * lattice follows the block into a layer. */
+static void test_collapse_holds_recall_target(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 4096;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+    uint32_t start[3], end[3];
+    NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));
+    assert_int_equal(start[0] * start[1] * start[2], n); /* a 16^3 block: 16x16x16 */
+    NGT_EXPECT(ctx, NGRID_ERR_STATE,
+               ngrid_sim_measure(sim, NGRID_METRIC_RECALL_ESTIMATE, &(double){0}));
+    double worst = 1.0;
+    for (int s = 0; s < 30; s++) {
+        NGT_OK(ctx, ngrid_sim_step(sim, 20));
+        double recall = metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL);
+        double estimate = metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE);
+        assert_true(estimate >= 0.0 && estimate <= 1.0);
+        assert_true(fabs(estimate - recall) < 0.02);
+        worst = recall < worst ? recall : worst;
+    }
+    print_message("collapse 4096: worst recall %.4f over 600 steps\n", worst);
+    assert_true(worst >= 0.99);
+    NGT_OK(ctx, ngrid_sim_lattice_shape(sim, end));
+    assert_true(end[1] * 2 < end[0] && end[1] * 2 < end[2]); /* a layer: y thin */
+    double ms = -1.0;
+    NGT_OK(ctx, ngrid_sim_phase_ms(sim, NGRID_PHASE_RECALL_ESTIMATE, &ms));
+    assert_true(ms >= 0.0);
+    ngrid_sim_destroy(sim);
+}
+
+/* A target no window can reach runs the exact uniform grid: recall 1, the
+ * fallback steps counted; a target of 0 keeps the window as set. */
+static void test_fallback_and_fixed_radius(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 30000;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 1.0));
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_CLUSTERED, 5));
+    NGT_OK(ctx, ngrid_sim_step(sim, 40));
+    /* Dense blobs in a 31-cell lattice: some contact lies past r = 8. */
+    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) > 0.0);
+    assert_true(metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) == 1.0);
+    /* Every step either found every sampled contact or fell back. */
+    assert_true(metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) == 1.0);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_CLUSTERED, 5));
+    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 1));
+    NGT_OK(ctx, ngrid_sim_step(sim, 40));
+    int64_t radius = 0;
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_NG_RADIUS, &radius));
+    assert_int_equal(radius, 1);
+    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+    /* Bad input leaves everything as it was. */
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG,
+               ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 1.5));
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG, ngrid_sim_set_param_i(sim, NGRID_PARAM_LATTICE, 3));
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG, ngrid_sim_lattice_shape(sim, NULL));
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG, ngrid_sim_lattice_shape(NULL, (uint32_t[3]){0}));
+    ngrid_sim_destroy(sim);
+}
+
+/* Switching to the cubic lattice re-places the same particles at once. */
+static void test_switch_to_cubic(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 5000;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_DAM, 2));
+    NGT_OK(ctx, ngrid_sim_step(sim, 30));
+    float *before = ngt_alloc(sizeof(float) * n * 3), *after = ngt_alloc(sizeof(float) * n * 3);
+    NGT_OK(ctx, ngrid_sim_read_state(sim, before, NULL, n));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LATTICE, NGRID_LATTICE_CUBIC));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, after, NULL, n));
+    assert_memory_equal(before, after, sizeof(float) * n * 3);
+    ngt_lattice l = ngt_read_lattice(ctx, sim); /* checks the cubic shape */
+    ngt_check_sorted(&l, before, "re-placed cubic");
+    ngt_free_lattice(&l);
+    free(before);
+    free(after);
+    ngrid_sim_destroy(sim);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_shape_from_extents),
+        cmocka_unit_test(test_full_sort_odd_shapes),
+        cmocka_unit_test(test_placement_is_sorted),
+        cmocka_unit_test(test_gather_odd_shapes_equals_brute),
+        cmocka_unit_test(test_collapse_holds_recall_target),
+        cmocka_unit_test(test_fallback_and_fixed_radius),
+        cmocka_unit_test(test_switch_to_cubic),
+    };
+    return cmocka_run_group_tests(tests, ngt_group_setup, ngt_group_teardown);
+}
