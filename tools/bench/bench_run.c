@@ -400,6 +400,7 @@ static int finish_row(struct run *r, struct progress_state *ps, bench_result *ou
     bench_sampler_summary(&ps->sampler, &out->recall_min, &out->recall_mean, &out->penetration_max,
                           &out->force_error_mean);
     out->samples = ps->sampler.recall_n;
+    out->ms_sample = ps->sampler.taken ? ps->sampler.ms_sum / ps->sampler.taken : 0.0;
     status = bench_lattice_now(r->s, r->sim, r->cfg->method, &out->radius_chosen,
                                &out->fallback_steps, r->what, sizeof(r->what));
     if (status == NGRID_OK) status = read_settings(r, out);

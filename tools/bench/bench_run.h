@@ -63,6 +63,7 @@ typedef struct bench_result {
     double box_half;               /* the box is [-box_half, box_half] per axis */
     bench_metric scene_fill;       /* the scene's bounding box / the box, by volume, at the start */
     bench_metric ke_start, ke_end; /* kinetic energy at the timed window's ends */
+    double ms_sample;              /* mean wall time of one sample (never in the timed steps) */
 } bench_result;
 
 #define BENCH_RUN_OK 0

@@ -59,6 +59,7 @@ static int take_one(bench_sampler *sp, ngrid_sim *sim, int k, bench_metric *m, c
 
 int bench_sampler_take(bench_sampler *sp, ngrid_sim *sim, bench_sample *out, char *what,
                        size_t cap) {
+    double t0 = bench_now_s();
     int status = take_one(sp, sim, SAMPLE_RECALL, &out->recall, what, cap);
     if (status == NGRID_OK)
         status = take_one(sp, sim, SAMPLE_PENETRATION, &out->penetration, what, cap);
@@ -66,6 +67,8 @@ int bench_sampler_take(bench_sampler *sp, ngrid_sim *sim, bench_sample *out, cha
     if (status == NGRID_OK && !sp->skip_force)
         status = take_one(sp, sim, SAMPLE_FORCE, &out->force_error, what, cap);
     if (status != NGRID_OK) return status;
+    /* measure returns its value on the host: the device work is done. */
+    sp->ms_sum += (bench_now_s() - t0) * 1e3;
     sp->taken++;
     if (out->recall.status == NGRID_OK) {
         if (sp->recall_n == 0 || out->recall.value < sp->recall_min)

@@ -43,6 +43,7 @@ typedef struct bench_sampler {
     double penetration_max;
     int penetration_n;
     int taken;
+    double ms_sum; /* wall time of the samples taken (each drained) */
 } bench_sampler;
 
 void bench_sampler_init(bench_sampler *sp, bench_session *s, int skip_force);

@@ -25,7 +25,7 @@ static const char table1_columns[] =
 const char bench_run_long_columns[] =
     ",recall_min,recall_mean,penetration_max,force_error_mean,samples,box,radius_chosen,"
     "fallback_steps,recall_target,lattice,warmup,tail,sample_every,box_half,scene_fill,"
-    "ke_timed_start,ke_timed_end";
+    "ke_timed_start,ke_timed_end,ms_sample";
 
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits) {
     if (m->status == NGRID_OK)
@@ -65,6 +65,7 @@ void bench_run_long_fields(bench_session *s, const bench_config *cfg, const benc
     bench_metric_field(w, &res->scene_fill, BENCH_DIGITS);
     bench_metric_field(w, &res->ke_start, BENCH_DIGITS);
     bench_metric_field(w, &res->ke_end, BENCH_DIGITS);
+    bench_csv_real(w, res->ms_sample, BENCH_DIGITS);
 }
 
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
