@@ -216,3 +216,20 @@ if(NGRID_SANITIZE)
     cmake_language(DEFER CALL ngrid_sanitizer_test_env)
 endif()
 # ---- end reliability -----------------------------------------------------------
+
+# ---- ngrid-bench, run-long (issue 16) ------------------------------------------
+# tests/test_bench.py drives ngrid-bench: the scaled box rule (extents and fill
+# per N, 2D and 3D), the run-long columns, the sampling left out of the timing
+# (about 35 s on PoCL). Registered where the bench is built.
+if(TARGET ngrid-bench)
+    find_package(Python3 COMPONENTS Interpreter)
+    if(Python3_Interpreter_FOUND)
+        add_test(NAME test_bench COMMAND ${Python3_EXECUTABLE}
+                 ${CMAKE_CURRENT_SOURCE_DIR}/test_bench.py $<TARGET_FILE:ngrid-bench>)
+    else()
+        message(WARNING "python3 not found: test_bench will fail (run tools/setup.sh)")
+        add_test(NAME test_bench COMMAND ${CMAKE_COMMAND} -E false)
+    endif()
+    set_tests_properties(test_bench PROPERTIES LABELS "bench;device" TIMEOUT 300)
+endif()
+# ---- end ngrid-bench, run-long ---------------------------------------------------
