@@ -39,6 +39,10 @@ void bench_run_long_fields(bench_session *s, const bench_config *cfg, const benc
  * metric's field (empty when unavailable). */
 void bench_lattice_field(bench_csv *w, int method, const bench_metric *m, int digits);
 
+/* The lattice shape's field: its name, '-' without a lattice, empty when
+ * unavailable. */
+void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lattice);
+
 /* A metric's field: its value, or empty when unavailable. */
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits);
 

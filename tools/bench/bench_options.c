@@ -588,7 +588,7 @@ void bench_print_help(void) {
         "  integrator,box, then step,recall,penetration,kinetic_energy,ms_step (mean wall\n"
         "  ms per step, each drained, since the previous sample; empty at step 0),\n"
         "  recall_estimate (the library's own, empty before its first check),radius (in\n"
-        "  use),fallback_steps.\n"
+        "  use),fallback_steps,recall_target,lattice.\n"
         "\n",
         DEFAULT_PARETO_PARTICLES, DEFAULT_TRACK_PARTICLES);
     printf("skip options:\n"

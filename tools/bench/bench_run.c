@@ -235,21 +235,18 @@ int bench_lattice_now(bench_session *s, ngrid_sim *sim, int method, bench_metric
     return status;
 }
 
-/* The recall target and lattice shape the sim has (read back: the library's
- * defaults where the row set none). */
-static int read_settings(struct run *r, bench_result *out) {
-    int64_t lattice = 0;
+int bench_settings_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *target,
+                       bench_metric *lattice, char *what, size_t cap) {
+    int64_t shape = 0;
     int status;
-    out->recall_target.status = out->lattice.status = NGRID_ERR_STATE;
-    if (!bench_method_has_lattice(r->cfg->method)) return NGRID_OK;
-    out->recall_target.status =
-        ngrid_sim_get_param_f(r->sim, NGRID_PARAM_RECALL_TARGET, &out->recall_target.value);
-    status = bench_optional_status(r->s, out->recall_target.status, "recall_target", r->what,
-                                   sizeof(r->what));
+    target->status = lattice->status = NGRID_ERR_STATE;
+    if (!bench_method_has_lattice(method)) return NGRID_OK;
+    target->status = ngrid_sim_get_param_f(sim, NGRID_PARAM_RECALL_TARGET, &target->value);
+    status = bench_optional_status(s, target->status, "recall_target", what, cap);
     if (status != NGRID_OK) return status;
-    out->lattice.status = ngrid_sim_get_param_i(r->sim, NGRID_PARAM_LATTICE, &lattice);
-    out->lattice.value = (double)lattice;
-    return bench_optional_status(r->s, out->lattice.status, "lattice", r->what, sizeof(r->what));
+    lattice->status = ngrid_sim_get_param_i(sim, NGRID_PARAM_LATTICE, &shape);
+    lattice->value = (double)shape;
+    return bench_optional_status(s, lattice->status, "lattice", what, cap);
 }
 
 /* The scene's bounding box (its particles' centres +- R, within the box) as
@@ -403,7 +400,9 @@ static int finish_row(struct run *r, struct progress_state *ps, bench_result *ou
     out->ms_sample = ps->sampler.taken ? ps->sampler.ms_sum / ps->sampler.taken : 0.0;
     status = bench_lattice_now(r->s, r->sim, r->cfg->method, &out->radius_chosen,
                                &out->fallback_steps, r->what, sizeof(r->what));
-    if (status == NGRID_OK) status = read_settings(r, out);
+    if (status == NGRID_OK)
+        status = bench_settings_now(r->s, r->sim, r->cfg->method, &out->recall_target,
+                                    &out->lattice, r->what, sizeof(r->what));
     return status;
 }
 

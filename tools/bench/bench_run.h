@@ -96,6 +96,12 @@ int bench_sim_open(bench_session *s, const bench_config *cfg, ngrid_sim **out, c
 int bench_lattice_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *radius,
                       bench_metric *fallback, char *what, size_t cap);
 
+/* The recall target and lattice shape sim has now (read back: the library's
+ * defaults where the row set none); status STATE without a lattice, and as
+ * bench_lattice_now for a value this build lacks. */
+int bench_settings_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *target,
+                       bench_metric *lattice, char *what, size_t cap);
+
 /* Reports a row that could not be produced because `what` returned status
  * (not NGRID_OK): UNSUPPORTED is a skip, said once per method and reason;
  * anything else a failure. Records the row as not produced. Call it before

@@ -41,6 +41,15 @@ void bench_lattice_field(bench_csv *w, int method, const bench_metric *m, int di
         bench_metric_field(w, m, digits);
 }
 
+void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lattice) {
+    if (!bench_method_has_lattice(method))
+        bench_csv_token(w, "-");
+    else if (lattice->status == NGRID_OK)
+        bench_csv_token(w, bench_lattice_name((int)lattice->value));
+    else
+        bench_csv_empty(w);
+}
+
 void bench_run_long_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
     bench_csv *w = &s->csv;
     bench_metric_field(w, &res->recall_min, BENCH_ERROR_DIGITS);
@@ -52,12 +61,7 @@ void bench_run_long_fields(bench_session *s, const bench_config *cfg, const benc
     bench_lattice_field(w, cfg->method, &res->radius_chosen, BENCH_DIGITS);
     bench_lattice_field(w, cfg->method, &res->fallback_steps, BENCH_DIGITS);
     bench_lattice_field(w, cfg->method, &res->recall_target, BENCH_DIGITS);
-    if (!bench_method_has_lattice(cfg->method))
-        bench_csv_token(w, "-");
-    else if (res->lattice.status == NGRID_OK)
-        bench_csv_token(w, bench_lattice_name((int)res->lattice.value));
-    else
-        bench_csv_empty(w);
+    bench_lattice_shape_field(w, cfg->method, &res->lattice);
     bench_csv_int(w, cfg->warmup);
     bench_csv_int(w, cfg->tail);
     bench_csv_int(w, cfg->sample_every);

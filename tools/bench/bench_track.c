@@ -11,7 +11,7 @@
 static const char track_columns[] =
     "format_version,lib_version,device,scene,dims,method,particles,radius_cells,sort,passes,"
     "integrator,box,step,recall,penetration,kinetic_energy,ms_step,recall_estimate,radius,"
-    "fallback_steps";
+    "fallback_steps,recall_target,lattice";
 
 struct track_run {
     bench_session *s;
@@ -51,7 +51,7 @@ static void identity_fields(struct track_run *t) {
 static int sample_row(struct track_run *t, int step, double ms_step) {
     bench_csv *w = &t->s->csv;
     bench_sample x;
-    bench_metric ke, estimate, radius, fallback;
+    bench_metric ke, estimate, radius, fallback, target, lattice;
     int status = bench_sampler_take(&t->sampler, t->sim, &x, t->what, sizeof(t->what));
     if (status == NGRID_OK) {
         ke.status = ngrid_sim_measure(t->sim, NGRID_METRIC_KINETIC_ENERGY, &ke.value);
@@ -67,6 +67,9 @@ static int sample_row(struct track_run *t, int step, double ms_step) {
     if (status == NGRID_OK)
         status = bench_lattice_now(t->s, t->sim, t->cfg->method, &radius, &fallback, t->what,
                                    sizeof(t->what));
+    if (status == NGRID_OK)
+        status = bench_settings_now(t->s, t->sim, t->cfg->method, &target, &lattice, t->what,
+                                    sizeof(t->what));
     if (status != NGRID_OK) return status;
     identity_fields(t);
     bench_csv_int(w, step);
@@ -80,6 +83,8 @@ static int sample_row(struct track_run *t, int step, double ms_step) {
     bench_metric_field(w, &estimate, BENCH_ERROR_DIGITS);
     bench_lattice_field(w, t->cfg->method, &radius, BENCH_DIGITS);
     bench_lattice_field(w, t->cfg->method, &fallback, BENCH_DIGITS);
+    bench_lattice_field(w, t->cfg->method, &target, BENCH_DIGITS);
+    bench_lattice_shape_field(w, t->cfg->method, &lattice);
     bench_csv_end_row(w);
     t->s->rows_written++;
     return NGRID_OK;
@@ -125,9 +130,13 @@ static void track_method(bench_session *s, const bench_config *cfg) {
     }
     if (status == NGRID_OK) status = track_steps(&t);
     ok = status == NGRID_OK;
-    if (!ok) bench_run_not_produced(s, cfg->method, label, status, t.what);
+    if (!ok && bench_run_not_produced(s, cfg->method, label, status, t.what) == BENCH_RUN_SKIPPED)
+        snprintf(t.what, sizeof(t.what), "skipped (unsupported)");
+    else
+        snprintf(t.what, sizeof(t.what), "%s", ok ? "tracked" : "failed");
+    /* Destroyed after the message is read: destroying may reset it. */
     ngrid_sim_destroy(t.sim);
-    bench_progress_done(&s->progress, ok ? "tracked" : "failed", ok);
+    bench_progress_done(&s->progress, t.what, ok);
 }
 
 int bench_track_main(const bench_options *opt) {
