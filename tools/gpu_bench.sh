@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Benchmarks ngrid on a machine with an OpenCL GPU and writes the results for
 # data/bench/<gpu-slug>/: the device list, a sweep of both methods over
-# 1,024..1,048,576 particles (long and Table 1 forms) and the pareto table.
-# Meant to finish within 10 minutes on a current GPU.
+# 1,024..1,048,576 particles (long and Table 1 forms), the pareto table and the
+# track of its frontier: the same moving, run-long tables as
+# tools/make_reference.sh (scaled box, timed steps 150..250 of a 500-step run,
+# the exact comparison every 50 steps). Meant to finish within 10 minutes on a
+# current GPU.
 #
 #   tools/gpu_bench.sh [DEVICE_SPEC]        (default: nvidia)
 #
@@ -35,7 +38,7 @@ cmake --build "$build" -j"$(nproc)" --target ngrid-bench >/dev/null
 bench="$build/tools/ngrid-bench"
 
 "$bench" devices
-name=$("$bench" sweep --device "$spec" --counts 1024 --steps 1 --warmup 0 --method ng -q |
+name=$("$bench" sweep --device "$spec" --counts 1024 --steps 1 --warmup 0 --tail 0 --method ng -q |
        python3 -c 'import csv,sys; print(list(csv.DictReader(sys.stdin))[0]["device"])')
 slug=$(printf '%s' "${name##*/ }" | tr 'A-Z' 'a-z' | tr -cs 'a-z0-9' '-' | sed 's/^-//; s/-$//')
 out="data/bench/$slug"
@@ -44,17 +47,33 @@ echo "gpu_bench.sh: $name -> $out" >&2
 
 if [ "${QUICK:-0}" = 1 ]; then
     counts=1024,4096
-    pareto=(--particles 4096 --steps 3 --warmup 1)
+    window=(--steps 3 --warmup 20 --tail 20 --sample-every 10)
+    pareto=(--particles 4096 "${window[@]}")
+    track=(--particles 4096 --steps 40 --sample-every 10)
 else
     counts=1024,2048,4096,8192,16384,32768,65536,131072,262144,524288,1048576
+    window=()
     pareto=(--particles 262144)
+    track=(--particles 262144)
 fi
 "$bench" devices > "$out/devices.txt"
-"$bench" sweep --device "$spec" --counts "$counts" --csv "$out/sweep.csv"
-"$bench" sweep --device "$spec" --counts "$counts" --table1 --csv "$out/table1.csv"
+"$bench" sweep --device "$spec" --counts "$counts" "${window[@]}" --csv "$out/sweep.csv"
+"$bench" sweep --device "$spec" --counts "$counts" "${window[@]}" --table1 --csv "$out/table1.csv"
 "$bench" pareto --device "$spec" "${pareto[@]}" --csv "$out/pareto.csv"
+# The frontier's track needs plot_sweep.py's --frontier (python3, no matplotlib).
+python3 tools/plot_sweep.py --frontier "$out/pareto.csv" | {
+    first=1
+    while read -r config; do
+        # shellcheck disable=SC2086
+        "$bench" track --device "$spec" "${track[@]}" $config -q --csv "$out/track_one.csv"
+        if [ "$first" = 1 ]; then cat "$out/track_one.csv"; else tail -n +2 "$out/track_one.csv"; fi
+        first=0
+    done
+} > "$out/track.csv"
+rm -f "$out/track_one.csv"
 if python3 -c 'import matplotlib' 2>/dev/null && [ -e tools/plot_sweep.py ]; then
     python3 tools/plot_sweep.py "$out/sweep.csv" --out "$out/sweep.png" \
-        --pareto "$out/pareto.csv" --pareto-out "$out/pareto.png"
+        --pareto "$out/pareto.csv" --pareto-out "$out/pareto.png" \
+        --track "$out/track.csv" --track-out "$out/track.png"
 fi
 cat "$out/table1.csv"

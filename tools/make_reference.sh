@@ -1,9 +1,14 @@
 #!/bin/sh
 # Regenerates the reference results of one device under data/bench/<device-slug>/:
-#   sweep.csv   ngrid-bench sweep (defaults: paper scene, 3D, 1,024..262,144, ng and ug)
-#   table1.csv  ngrid-bench sweep --table1 (the paper's Table 1, same defaults)
+#   sweep.csv   ngrid-bench sweep (defaults: paper scene, 3D, 1,024..262,144, ng and ug,
+#               scaled box, timed steps 150..250 of a 500-step run sampled every 50)
+#   table1.csv  ngrid-bench sweep --table1 (the paper's Table 1, same defaults; ng at
+#               the library's defaults and at the paper's r = 4)
 #   pareto.csv  ngrid-bench pareto (65,536 particles)
-#   sweep.png, pareto.png   tools/plot_sweep.py on them
+#   track.csv   ngrid-bench track (1,000 steps) of each configuration on the pareto
+#               frontier (by recall_min), at the pareto's count
+#   sweep.png, pareto.png (with recall against step of the frontier), track.png
+#               tools/plot_sweep.py on them
 # With --all also skip.csv (ngrid-bench skip) and stress.csv (ngrid-bench stress).
 #
 # Usage (from anywhere; build first, see the README):
@@ -15,7 +20,7 @@
 #   --out DIR      where to write (default: data/bench/<slug>, the slug made from the
 #                  device name the bench reports, e.g. pthread-skylake-avx512-intel-xeon-processor)
 #   --quick        small sizes, to test this script (counts 1024,2048, 2 timed steps,
-#                  pareto and skip at 4,096, short stress), written by default to
+#                  pareto, track and skip at 4,096, short runs and stress), written by default to
 #                  <build>/reference-quick/<slug>, not data/: never commit its output
 #   --all          also skip.csv and stress.csv
 #
@@ -36,7 +41,7 @@ while [ $# -gt 0 ]; do
     --out) out="$2"; shift 2 ;;
     --quick) quick=1; shift ;;
     --all) all=1; shift ;;
-    -h | --help) sed -n '2,22p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h | --help) sed -n '2,28p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "make_reference.sh: unknown argument '$1' (see --help)" >&2; exit 2 ;;
     esac
 done
@@ -55,13 +60,15 @@ fi
 set --
 [ -n "$device" ] && set -- --device "$device"
 if [ "$quick" = 1 ]; then
-    sweep_args="--counts 1024,2048 --steps 2 --warmup 1"
-    pareto_args="--particles 4096 --steps 2 --warmup 1"
-    skip_args="--particles 4096 --steps 2 --warmup 1"
+    sweep_args="--counts 1024,2048 --steps 2 --warmup 20 --tail 20 --sample-every 10"
+    pareto_args="--particles 4096 --steps 2 --warmup 20 --tail 20 --sample-every 10"
+    track_args="--particles 4096 --steps 40 --sample-every 10"
+    skip_args="--particles 4096 --steps 2 --warmup 1 --tail 0 --sample-every 10"
     stress_args="--long-steps 500 --sweep-steps 200 --sample-every 50"
 else
     sweep_args=""
     pareto_args=""
+    track_args="--particles 65536"
     skip_args=""
     stress_args=""
 fi
@@ -90,6 +97,16 @@ echo "make_reference.sh: sweep --table1" >&2
 echo "make_reference.sh: pareto" >&2
 # shellcheck disable=SC2086
 "$bench" pareto "$@" $pareto_args --csv "$tmp/pareto.csv"
+echo "make_reference.sh: track of the pareto frontier" >&2
+# One track run per frontier configuration, concatenated under one header.
+"$python" "$repo/tools/plot_sweep.py" --frontier "$tmp/pareto.csv" >"$tmp/frontier.txt"
+first=1
+while read -r config; do
+    # shellcheck disable=SC2086
+    "$bench" track "$@" $track_args $config --csv "$tmp/track_one.csv"
+    if [ "$first" = 1 ]; then cat "$tmp/track_one.csv"; else tail -n +2 "$tmp/track_one.csv"; fi
+    first=0
+done <"$tmp/frontier.txt" >"$tmp/track.csv"
 if [ "$all" = 1 ]; then
     echo "make_reference.sh: skip" >&2
     # shellcheck disable=SC2086
@@ -100,9 +117,11 @@ if [ "$all" = 1 ]; then
 fi
 
 "$python" "$repo/tools/plot_sweep.py" "$tmp/sweep.csv" --out "$tmp/sweep.png" \
-    --pareto "$tmp/pareto.csv" --pareto-out "$tmp/pareto.png"
+    --pareto "$tmp/pareto.csv" --pareto-out "$tmp/pareto.png" \
+    --track "$tmp/track.csv" --track-out "$tmp/track.png"
 
-for f in sweep.csv table1.csv pareto.csv sweep.png pareto.png skip.csv stress.csv; do
+for f in sweep.csv table1.csv pareto.csv track.csv sweep.png pareto.png track.png skip.csv \
+    stress.csv; do
     if [ -f "$tmp/$f" ]; then cp "$tmp/$f" "$out/$f"; fi
 done
 echo "make_reference.sh: wrote $(cd "$out" && ls | tr '\n' ' ')in $out" >&2
