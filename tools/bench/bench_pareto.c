@@ -32,6 +32,7 @@ static int pareto_configs(const bench_options *opt, bench_config *cfgs) {
             c->passes = passes[k];
         }
     }
+    /* The library's own setting, lattice shape included even under --lattice. */
     cfgs[n] = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
     cfgs[n].lattice = 0;
     n++;
