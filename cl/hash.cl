@@ -311,18 +311,23 @@ __kernel void ngrid_brute_collide(__global const float4 *pos, __global const flo
                                   __global float *overlap, uint records, ngrid_physics P,
                                   __local float4 *tile) {
     uint i = get_global_id(0), lid = get_local_id(0), lsz = get_local_size(0);
-    float4 p = pos[i];
+    /* The last group may reach past the records (a lattice of any shape):
+     * those work-items only help load tiles, as sentinels. */
+    int inside = i < records;
+    float4 p = inside ? pos[i] : (float4)(INFINITY, INFINITY, INFINITY, as_float(0xFFFFFFFFu));
     uint id = record_id(p);
-    int active = id < P.particle_count;
-    float4 v = vel[i];
+    int active = inside && id < P.particle_count;
+    float4 v = inside ? vel[i] : (float4)(0.0f);
     float collide_dist = 2.0f * P.radius;
     float4 sum = (float4)(0.0f);
     uint touching = 0;
     float deepest = 0.0f;
     for (uint base = 0; base < records; base += lsz) {
-        tile[lid] = pos[base + lid];
+        tile[lid] = base + lid < records
+                        ? pos[base + lid]
+                        : (float4)(INFINITY, INFINITY, INFINITY, as_float(0xFFFFFFFFu));
         barrier(CLK_LOCAL_MEM_FENCE);
-        for (uint t = 0; t < lsz; t++) {
+        for (uint t = 0; t < lsz && base + t < records; t++) {
             float4 q = tile[t];
             float4 rel_pos = dims_mask(q - p), n;
             float dist;
@@ -335,6 +340,7 @@ __kernel void ngrid_brute_collide(__global const float4 *pos, __global const flo
         }
         barrier(CLK_LOCAL_MEM_FENCE);
     }
+    if (!inside) return;
     sum.w = (float)touching;
     impulse[i] = active ? sum : (float4)(0.0f);
     overlap[i] = deepest;

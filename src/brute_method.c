@@ -12,7 +12,7 @@ int ngridi_brute_collide(ngrid_sim *sim) {
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells;
-    /* Records are a power of two: the tile divides them unless they are fewer. */
+    /* The kernel pads the last tile (records may be any count). */
     size_t tile = records < BRUTE_TILE ? records : BRUTE_TILE;
     cl_int err = CL_SUCCESS;
     err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);

@@ -181,15 +181,18 @@ static void test_out_of_memory_step(void **state) {
     for (uint32_t dims = 2; dims <= 3; dims++) {
         const uint32_t n = 4096;
         ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+        /* A fixed window: the recall target's fallback would reserve the
+         * uniform grid's buffers before the step under test. */
+        NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
         NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_RANDOM, 21));
         NGT_OK(ctx, ngrid_sim_step(sim, 2));
         NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID));
         snapshot before;
         snapshot_take(ctx, sim, &before);
 
-        /* Per-record key buffers fit (cells * 4 bytes); the cell ranges
+        /* Per-record key buffers fit (capacity * 4 bytes); the cell ranges
          * (one uint per grid cell, many more cells than records) do not. */
-        ngridi_context_set_memory_limit(ctx, (uint64_t)sim->cells * 4);
+        ngridi_context_set_memory_limit(ctx, (uint64_t)sim->cell_capacity * 4);
         NGT_EXPECT(ctx, NGRID_ERR_OUT_OF_MEMORY, ngrid_sim_step(sim, 1));
         NGT_EXPECT_ERRMSG(ctx);
         assert_non_null(sim->hash.keys[0]); /* it did fail part-way */

@@ -467,6 +467,15 @@ class TestSimulation(unittest.TestCase):
                 self.assertTrue(np.isfinite(value), name)
                 self.assertEqual(value, sim.measure(getattr(ngrid, "METRIC_" + name)), name)
             self.assertTrue(0.0 <= sim.measure("CONTACT_RECALL") <= 1.0)
+            # The live estimate (a check ran at the first step) and the lattice in use.
+            self.assertTrue(0.0 <= sim.measure("RECALL_ESTIMATE") <= 1.0)
+            self.assertEqual(sim.measure("FALLBACK_STEPS"), 0.0)
+            self.assertGreaterEqual(sim.phase_ms("RECALL_ESTIMATE"), 0.0)
+            shape = sim.lattice_shape()
+            self.assertEqual(len(shape), 3)
+            self.assertGreaterEqual(shape[0] * shape[1] * shape[2], N)
+            if sim.dims == 2:
+                self.assertEqual(shape[2], 1)
             self.assertEqual(sim.measure("NONFINITE"), 0.0)
             after_pos, after_vel = sim.read_state()
             self.assertTrue(np.array_equal(before_pos, after_pos), "measure changes nothing")

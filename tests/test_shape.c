@@ -202,6 +202,7 @@ static void test_collapse_holds_recall_target(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
     ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99)); /* the default */
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     uint32_t start[3], end[3];
     NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));

@@ -43,6 +43,9 @@ ngrid_sim *ngt_sim_create(ngrid_context *ctx, uint32_t n, uint32_t dims) {
         fail_msg("ngrid_sim_create(n=%u, dims=%u) = %s (%d): %s", (unsigned)n, (unsigned)dims,
                  ngrid_status_string(status), status, ngrid_context_errmsg(ctx));
     }
+    /* The suites hold a fixed window to exact results; test_shape and
+     * test_ffi test the recall target that moves it (the default). */
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
     return sim;
 }
 

@@ -33,6 +33,7 @@ int view_sim_open(view_sim *vs, const view_options *opt) {
     vs->integrator = NGRID_INTEGRATOR_EULER;
     vs->ms_per_step = -1.0;
     vs->recall = -1.0;
+    vs->estimate = -1.0;
     int status = ngrid_context_create(opt->device, &vs->ctx);
     if (status != NGRID_OK) return report(vs, "cannot open the OpenCL device", status);
     status = ngrid_sim_create(vs->ctx, vs->count, vs->dims, &vs->sim);
@@ -121,6 +122,14 @@ void view_sim_statistics(view_sim *vs) {
     /* INVALID_ARG means no contacts: recall is undefined, shown as "-". */
     if (ngrid_sim_measure(vs->sim, NGRID_METRIC_CONTACT_RECALL, &recall) != NGRID_OK) recall = -1.0;
     vs->recall = recall;
+    /* The estimate the library keeps, and the radius its recall target chose. */
+    double estimate = -1.0;
+    if (ngrid_sim_measure(vs->sim, NGRID_METRIC_RECALL_ESTIMATE, &estimate) != NGRID_OK)
+        estimate = -1.0;
+    vs->estimate = estimate;
+    int64_t radius = vs->radius;
+    if (ngrid_sim_get_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, &radius) == NGRID_OK)
+        vs->radius = (int)radius;
 }
 
 void view_sim_cycle_method(view_sim *vs) {
@@ -160,7 +169,9 @@ void view_sim_change_radius(view_sim *vs, int delta) {
                 (int)hi);
         return;
     }
-    int status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, next);
+    /* A radius chosen by hand is kept: the recall target would move it. */
+    int status = ngrid_sim_set_param_f(vs->sim, NGRID_PARAM_RECALL_TARGET, 0.0);
+    if (status == NGRID_OK) status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, next);
     if (status != NGRID_OK) {
         report(vs, "cannot set the radius", status);
         return;
@@ -168,7 +179,7 @@ void view_sim_change_radius(view_sim *vs, int delta) {
     vs->radius = next;
     vs->ms_sum = 0.0;
     vs->ms_steps = 0;
-    fprintf(stderr, "ngrid-view: radius %d%s\n", next,
+    fprintf(stderr, "ngrid-view: radius %d, fixed (recall target off)%s\n", next,
             vs->method == NGRID_METHOD_NEIGHBORHOOD_GRID ? "" : " (used by method ng)");
 }
 
@@ -248,10 +259,11 @@ void view_sim_set_collider(view_sim *vs, const float centre[3]) {
 }
 
 void view_sim_title(const view_sim *vs, char *buf, size_t cap) {
-    char ms[32] = "-", recall[32] = "-";
+    char ms[32] = "-", recall[32] = "-", estimate[32] = "-";
     if (vs->ms_per_step >= 0.0) snprintf(ms, sizeof ms, "%.2f", vs->ms_per_step);
     if (vs->recall >= 0.0) snprintf(recall, sizeof recall, "%.4f", vs->recall);
-    snprintf(buf, cap, "ngrid-view  N=%lu %uD  %s r=%d  %s ms/step  recall %s%s",
+    if (vs->estimate >= 0.0) snprintf(estimate, sizeof estimate, "%.4f", vs->estimate);
+    snprintf(buf, cap, "ngrid-view  N=%lu %uD  %s r=%d  %s ms/step  recall %s (estimate %s)%s",
              (unsigned long)vs->count, (unsigned)vs->dims, view_method_name(vs->method), vs->radius,
-             ms, recall, vs->paused ? "  paused" : "");
+             ms, recall, estimate, vs->paused ? "  paused" : "");
 }

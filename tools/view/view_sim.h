@@ -29,6 +29,7 @@ typedef struct view_sim {
     int ms_steps;
     double ms_per_step; /* < 0: not measured yet */
     double recall;      /* < 0: undefined (no contacts) or not measured */
+    double estimate;    /* the library's live recall estimate; < 0: none yet */
 } view_sim;
 
 /* Creates the context and the simulation, sets the options' method and
