@@ -142,6 +142,8 @@ static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const ngridi_ke
     return ngridi_program_get(sim->ctx, options, ngridi_lane_width(sim->ctx, iparam), out);
 }
 
+static int load_scene(ngrid_sim *sim, int scene, uint64_t seed, int check);
+
 int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims, ngrid_sim **out) {
     if (!out) return ngridi_fail(ctx, NGRID_ERR_INVALID_ARG, "ngrid_sim_create: out is NULL");
     *out = NULL;
@@ -164,7 +166,7 @@ int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
     sim->cell_capacity = ngridi_lattice_capacity(particle_count, dims);
     int status = create_buffers(sim);
     if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, &sim->kernels);
-    if (status == NGRID_OK) status = ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 0);
+    if (status == NGRID_OK) status = load_scene(sim, NGRID_SCENE_PAPER, 0, 0);
     if (status != NGRID_OK) {
         ngrid_sim_destroy(sim);
         return status;
@@ -356,6 +358,11 @@ static int upload_state(ngrid_sim *sim, const float *pos, const float *vel) {
     return ngridi_sim_place_staged(sim, vel != NULL);
 }
 
+/* A new state gets its radius chosen before its first step. */
+static int first_check(ngrid_sim *sim) {
+    return ngridi_check_enabled(sim) ? ngridi_check_run(sim) : NGRID_OK;
+}
+
 int ngrid_sim_write_state(ngrid_sim *sim, const float *pos, const float *vel, size_t count) {
     NGRID_SIM_CHECK(sim);
     ngrid_context *ctx = sim->ctx;
@@ -370,7 +377,7 @@ int ngrid_sim_write_state(ngrid_sim *sim, const float *pos, const float *vel, si
                    "write_state: vel holds NaN or Inf; state unchanged");
     int status = upload_state(sim, pos, vel);
     ngridi_check_reset(sim);
-    return status;
+    return status == NGRID_OK ? first_check(sim) : status;
 }
 
 int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
@@ -401,6 +408,12 @@ int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
 
 int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed) {
     NGRID_SIM_CHECK(sim);
+    return load_scene(sim, scene, seed, 1);
+}
+
+/* check: run the first recall check now (not at creation, where the
+ * defaults are read back before anything is chosen). */
+static int load_scene(ngrid_sim *sim, int scene, uint64_t seed, int check) {
     ngrid_context *ctx = sim->ctx;
     size_t values = (size_t)sim->particle_count * sim->dims;
     float *pos = malloc(values * sizeof *pos);
@@ -412,6 +425,7 @@ int ngrid_sim_load_scene(ngrid_sim *sim, int scene, uint64_t seed) {
         ngridi_fail(ctx, status, "load_scene: unknown scene %d", scene);
     if (status == NGRID_OK) status = upload_state(sim, pos, NULL);
     if (status == NGRID_OK) ngridi_check_reset(sim);
+    if (status == NGRID_OK && check) status = first_check(sim);
     free(pos);
     return status;
 }

@@ -813,7 +813,7 @@ static void test_bad_arguments(void **state) {
     ngrid_sim *sim = ngt_sim_create(ctx, 256, 3);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
     snapshot before = snapshot_take(ctx, sim);
-    const int unknown[] = {0, -1, 8, 100, NGRID_PARAM_METHOD, INT32_MIN, INT32_MAX};
+    const int unknown[] = {0, -1, 10, 100, NGRID_PARAM_METHOD, INT32_MIN, INT32_MAX};
     for (size_t i = 0; i < sizeof unknown / sizeof unknown[0]; i++)
         expect_invalid(ctx, sim, unknown[i], "unknown metric");
     for (size_t m = 0; m < METRIC_COUNT; m++) {

@@ -303,6 +303,9 @@ static uint64_t paper_hash(ngrid_context *ctx, uint32_t dims, uint32_t steps) {
     const uint32_t n = 4096;
     const size_t k = (size_t)n * dims;
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    /* The golden hashes pin the first release's lattice (the near-cube, a
+     * fixed window); test_determinism holds the default to run-to-run. */
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LATTICE, NGRID_LATTICE_CUBIC));
     float *pos = ngt_alloc(sizeof(float) * k), *vel = ngt_alloc(sizeof(float) * k);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 42));
     if (steps) NGT_OK(ctx, ngrid_sim_step(sim, steps));

@@ -207,8 +207,8 @@ static void test_collapse_holds_recall_target(void **state) {
     uint32_t start[3], end[3];
     NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));
     assert_int_equal(start[0] * start[1] * start[2], n); /* a 16^3 block: 16x16x16 */
-    NGT_EXPECT(ctx, NGRID_ERR_STATE,
-               ngrid_sim_measure(sim, NGRID_METRIC_RECALL_ESTIMATE, &(double){0}));
+    /* The load checked already: the radius is chosen before the first step. */
+    assert_true(metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) >= 0.99);
     double worst = 1.0;
     for (int s = 0; s < 30; s++) {
         NGT_OK(ctx, ngrid_sim_step(sim, 20));
