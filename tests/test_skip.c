@@ -467,6 +467,8 @@ static void check_small_motion(ngrid_context *ctx, uint32_t dims, uint32_t passe
     snprintf(what, sizeof what, "small motion, dims %u, passes %u", (unsigned)dims,
              (unsigned)passes);
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    /* The cubic lattice: no recall check re-places it between the passes. */
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LATTICE, NGRID_LATTICE_CUBIC));
     free_flight(ctx, sim, (int)passes);
     float spacing = 1.8f / (float)shape[0];
     /* The narrower band: more cells along y than z (16x16x8 in 3D). */
