@@ -133,7 +133,7 @@ static void split(const float *pos, uint32_t dims, const uint32_t *order, const 
         uint32_t part = (uint32_t)(count - first < block[level] ? count - first : block[level]);
         for (uint32_t i = 0; i < part; i++)
             where[ids[first + i]][a] = (uint32_t)index;
-        if (level + 1 < dims)
+        if (level + 1 < dims && level + 1 < 3)
             split(pos, dims, order, block, level + 1, ids + first, part, keys, where);
     }
 }
