@@ -263,6 +263,17 @@ static void scratch_free(check_scratch *s) {
     free(s->contacts.pairs);
 }
 
+/* Scatters the first dims floats of every real cell's float4 of values to
+ * by_id, the cell's id read from the w of its record (spare cells skipped). */
+static void scatter_by_id(const float *records, const float *values, uint32_t cells, uint32_t n,
+                          uint32_t dims, float *by_id) {
+    for (uint32_t c = 0; c < cells; c++) {
+        uint32_t id;
+        memcpy(&id, &records[(size_t)c * 4 + 3], sizeof id);
+        if (id < n) memcpy(by_id + (size_t)id * dims, values + (size_t)c * 4, dims * sizeof(float));
+    }
+}
+
 /* Reads the records back: positions by id and each id's cell. */
 static int read_records(ngrid_sim *sim, check_scratch *s) {
     ngrid_context *ctx = sim->ctx;
@@ -278,10 +289,9 @@ static int read_records(ngrid_sim *sim, check_scratch *s) {
     for (uint32_t c = 0; c < cells; c++) {
         uint32_t id;
         memcpy(&id, &s->records[(size_t)c * 4 + 3], sizeof id);
-        if (id >= n) continue;
-        s->cell_of[id] = c;
-        memcpy(s->pos + (size_t)id * dims, s->records + (size_t)c * 4, dims * sizeof(float));
+        if (id < n) s->cell_of[id] = c;
     }
+    scatter_by_id(s->records, s->records, cells, n, dims, s->pos);
     return NGRID_OK;
 }
 
@@ -297,12 +307,7 @@ static int read_velocities(ngrid_sim *sim, check_scratch *s) {
     }
     cl_int err = clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0,
                                      (size_t)cells * 4 * sizeof(float), records, 0, NULL, NULL);
-    for (uint32_t c = 0; err == CL_SUCCESS && c < cells; c++) {
-        uint32_t id;
-        memcpy(&id, &s->records[(size_t)c * 4 + 3], sizeof id);
-        if (id < n)
-            memcpy(s->vel + (size_t)id * dims, records + (size_t)c * 4, dims * sizeof(float));
-    }
+    if (err == CL_SUCCESS) scatter_by_id(s->records, records, cells, n, dims, s->vel);
     free(records);
     NGRIDI_CL(ctx, err);
     return NGRID_OK;

@@ -65,7 +65,7 @@ static void test_shape_from_extents(void **state) {
     uint32_t capacity = ngridi_lattice_capacity(n, 3);
     ngridi_lattice_shape_auto(pos, n, 3, 1e-4, capacity, without);
     for (uint32_t i = 0; i < 40; i++)
-        pos[(size_t)i * 997 * 3 + 1] = 50.0f; /* sprayed far above */
+        pos[(size_t)i * 797 * 3 + 1] = 50.0f; /* sprayed far above (ids < n) */
     ngridi_lattice_shape_auto(pos, n, 3, 1e-4, capacity, with);
     free(pos);
     for (int a = 0; a < 3; a++)

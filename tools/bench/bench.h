@@ -28,6 +28,9 @@ int bench_command_run(int command, const bench_options *opt);
 /* sweep's columns (BENCH.md), and one row's fields in that order; the caller
  * appends any further fields and ends the row. */
 extern const char bench_sweep_columns[];
+/* The columns every long-format row starts with: format_version through
+ * integrator (sweep, pareto and track rows name their run alike). */
+void bench_identity_fields(bench_session *s, const bench_config *cfg, int64_t radius_start);
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res);
 
 /* The run-long columns every long-format row ends with (format_version 2),

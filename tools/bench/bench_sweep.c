@@ -72,9 +72,9 @@ void bench_run_long_fields(bench_session *s, const bench_config *cfg, const benc
     bench_csv_real(w, res->ms_sample, BENCH_DIGITS);
 }
 
-void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
+void bench_identity_fields(bench_session *s, const bench_config *cfg, int64_t radius_start) {
     bench_csv *w = &s->csv;
-    int lattice = bench_method_has_lattice(cfg->method), k;
+    int lattice = bench_method_has_lattice(cfg->method);
     bench_csv_int(w, BENCH_FORMAT_VERSION);
     bench_csv_token(w, ngrid_version_string());
     bench_csv_text(w, ngrid_context_device_name(s->ctx));
@@ -84,7 +84,7 @@ void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_r
     bench_csv_int(w, cfg->particles);
     /* The radius the run started with: the one asked, or the library's. */
     if (lattice)
-        bench_csv_int(w, res->radius_start);
+        bench_csv_int(w, radius_start);
     else
         bench_csv_token(w, "-");
     bench_csv_token(w, lattice ? bench_sort_name(cfg->sort) : "-");
@@ -94,6 +94,12 @@ void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_r
     else
         bench_csv_token(w, "-");
     bench_csv_token(w, bench_integrator_name(cfg->integrator));
+}
+
+void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
+    bench_csv *w = &s->csv;
+    int k;
+    bench_identity_fields(s, cfg, res->radius_start);
     bench_csv_int(w, cfg->steps);
     bench_csv_real(w, res->ms_step_median, BENCH_DIGITS);
     bench_csv_real(w, res->ms_step_min, BENCH_DIGITS);

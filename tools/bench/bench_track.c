@@ -23,27 +23,8 @@ struct track_run {
 };
 
 static void identity_fields(struct track_run *t) {
-    const bench_config *cfg = t->cfg;
-    bench_csv *w = &t->s->csv;
-    int lattice = bench_method_has_lattice(cfg->method);
-    bench_csv_int(w, BENCH_FORMAT_VERSION);
-    bench_csv_token(w, ngrid_version_string());
-    bench_csv_text(w, ngrid_context_device_name(t->s->ctx));
-    bench_csv_token(w, bench_scene_name(cfg->scene));
-    bench_csv_int(w, cfg->dims);
-    bench_csv_token(w, bench_method_name(cfg->method));
-    bench_csv_int(w, cfg->particles);
-    if (lattice)
-        bench_csv_int(w, t->radius_start);
-    else
-        bench_csv_token(w, "-");
-    bench_csv_token(w, lattice ? bench_sort_name(cfg->sort) : "-");
-    if (lattice && cfg->sort == NGRID_SORT_INCREMENTAL)
-        bench_csv_int(w, cfg->passes);
-    else
-        bench_csv_token(w, "-");
-    bench_csv_token(w, bench_integrator_name(cfg->integrator));
-    bench_csv_token(w, scene_box_name(cfg->box));
+    bench_identity_fields(t->s, t->cfg, t->radius_start);
+    bench_csv_token(&t->s->csv, scene_box_name(t->cfg->box));
 }
 
 /* The row of step `step`: sampled now; ms_step < 0 leaves its field empty
