@@ -1,5 +1,14 @@
 cmake_minimum_required(VERSION 3.16)
-project(ngrid VERSION 0.1.0 LANGUAGES C)
+# The one version is NGRID_VERSION_STRING in the header (pyproject.toml reads
+# the same line for the Python package).
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/include/ngrid/ngrid.h NGRID_VERSION_LINE
+     REGEX "^#define[ \t]+NGRID_VERSION_STRING[ \t]+\"[0-9]+\\.[0-9]+\\.[0-9]+\"")
+string(REGEX MATCH "[0-9]+\\.[0-9]+\\.[0-9]+" NGRID_HEADER_VERSION "${NGRID_VERSION_LINE}")
+if(NOT NGRID_HEADER_VERSION)
+  message(FATAL_ERROR "no NGRID_VERSION_STRING \"X.Y.Z\" in include/ngrid/ngrid.h")
+endif()
+project(ngrid VERSION ${NGRID_HEADER_VERSION} LANGUAGES C)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS include/ngrid/ngrid.h)
 
 option(BUILD_SHARED_LIBS "Build libngrid as a shared library" ON)
 option(NGRID_WERROR "Treat compiler warnings as errors (CI)" OFF)

@@ -72,3 +72,18 @@ Cflags: -I${includedir}@NGRID_PC_CFLAGS@
 ]=])
 configure_file(${NGRID_PC_IN} ${CMAKE_CURRENT_BINARY_DIR}/ngrid.pc @ONLY)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/ngrid.pc DESTINATION ${NGRID_PC_DIR})
+
+# pip install . (scikit-build-core, pyproject.toml, which installs only the
+# component "python"): the package tools/python/ngrid with libngrid beside its
+# modules, where ngrid/_loader.py looks first. A wheel holds no symlinks, so
+# the library there is one file, libngrid.so, without the SONAME version (no
+# one links it; ctypes opens it by path). The plain build and `cmake --install`
+# are unchanged: SKBUILD is set only by scikit-build-core.
+if(SKBUILD)
+  set_property(TARGET ngrid PROPERTY VERSION)
+  set_property(TARGET ngrid PROPERTY SOVERSION)
+  install(TARGETS ngrid LIBRARY DESTINATION ngrid COMPONENT python
+                        RUNTIME DESTINATION ngrid COMPONENT python)
+  install(DIRECTORY ${PROJECT_SOURCE_DIR}/tools/python/ngrid/ DESTINATION ngrid COMPONENT python
+          PATTERN __pycache__ EXCLUDE PATTERN "*.pyc" EXCLUDE)
+endif()

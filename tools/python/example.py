@@ -9,7 +9,7 @@ device ms per step of the last step (ngrid_sim_phase_ms) and the contact
 recall of the neighborhood grid against an exact search
 (ngrid_sim_measure(NGRID_METRIC_CONTACT_RECALL)), and writes a PNG scatter of
 the final state when matplotlib can be imported. The library is found as
-ngrid.py finds it (NGRID_LIBRARY, or the build tree).
+the package finds it (NGRID_LIBRARY, inside an installed package, or the build tree).
 """
 
 import argparse
