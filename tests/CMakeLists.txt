@@ -35,23 +35,38 @@ ngrid_add_suite(test_stability ngrid_internal stability test_lattice.c)
 ngrid_add_suite(test_shape ngrid_internal shape test_lattice.c)
 
 # ---- FFI, ABI, install and threads (issue 7) -------------------------------
-# Labels ffi, abi, install, threads. The Python and ABI tests need the shared
-# library; the C++ header test only runs where a C++ compiler exists.
+# Labels ffi, python, pip, abi, install, threads. The Python and ABI tests
+# need the shared library; the C++ header test only runs where a C++ compiler
+# exists.
 if(BUILD_SHARED_LIBS)
     set(Python3_FIND_UNVERSIONED_NAMES FIRST) # the `python3` that setup.sh gave numpy
     find_package(Python3 COMPONENTS Interpreter)
     if(Python3_Interpreter_FOUND)
-        add_test(NAME test_ffi COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_ffi.py)
+        # The package ngrid (issue 19): tests/python under pytest, against the
+        # source tree's package and this build's library.
+        set(NGRID_PYTEST ${Python3_EXECUTABLE} -m pytest -p no:cacheprovider -ra)
+        set(NGRID_PYTHON_ENV "NGRID_LIBRARY=$<TARGET_FILE:ngrid>"
+            "PYTHONPATH=${PROJECT_SOURCE_DIR}/tools/python" "PYTHONDONTWRITEBYTECODE=1")
+        add_test(NAME test_python
+                 COMMAND ${NGRID_PYTEST} -m "not install" ${CMAKE_CURRENT_SOURCE_DIR}/python)
         add_test(NAME test_python_example
                  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tools/python/example.py
                          --particles 1024 --steps 5 --png ${CMAKE_CURRENT_BINARY_DIR}/example.png)
-        set_tests_properties(test_ffi test_python_example PROPERTIES
-            LABELS "ffi;device" TIMEOUT 600
-            ENVIRONMENT "NGRID_LIBRARY=$<TARGET_FILE:ngrid>")
+        set_tests_properties(test_python test_python_example PROPERTIES
+            LABELS "python;ffi;device" TIMEOUT 600 ENVIRONMENT "${NGRID_PYTHON_ENV}")
+        # pip install of the source tree into fresh venvs, and pip wheel (the
+        # build backend and numpy come from PyPI or the pip configuration).
+        # Not in the sanitizer builds: pip builds its own, plain libngrid.
+        if(NOT NGRID_SANITIZE AND NOT NGRID_FUZZ)
+            add_test(NAME test_python_install
+                     COMMAND ${NGRID_PYTEST} -m install ${CMAKE_CURRENT_SOURCE_DIR}/python)
+            set_tests_properties(test_python_install PROPERTIES
+                LABELS "python;pip;device" TIMEOUT 1200 ENVIRONMENT "${NGRID_PYTHON_ENV}")
+        endif()
     else()
-        message(WARNING "python3 not found: test_ffi will fail (run tools/setup.sh)")
-        add_test(NAME test_ffi COMMAND ${CMAKE_COMMAND} -E false)
-        set_tests_properties(test_ffi PROPERTIES LABELS "ffi;device")
+        message(WARNING "python3 not found: test_python will fail (run tools/setup.sh)")
+        add_test(NAME test_python COMMAND ${CMAKE_COMMAND} -E false)
+        set_tests_properties(test_python PROPERTIES LABELS "python;ffi;device")
     endif()
 
     add_test(NAME test_abi COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_abi.sh
