@@ -124,7 +124,7 @@ struct ngrid_context {
 };
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
-enum { NGRIDI_IPARAMS = 10 };
+enum { NGRIDI_IPARAMS = 12 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 19 };
 
@@ -141,6 +141,15 @@ typedef struct ngridi_check {
     int fallback;            /* the uniform grid runs until a window reaches the target */
     int calm;                /* checks in a row that allowed a smaller radius */
     double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
+    /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of
+     * one step's organize and gather, timed on the step before a check. */
+    int timing;                             /* this step's search is timed */
+    cl_event timed_first, timed_last;       /* its first and last kernels */
+    int timed_method, timed_radius;         /* what ran in it */
+    double ms_ug;                           /* the uniform grid's; < 0: not yet timed */
+    double ms_ng[NGRIDI_MAX_RADIUS_SLOTS];  /* the window's, by radius; < 0: not yet */
+    uint32_t checks_since_ug, checks_since_ng; /* since each was last timed */
+    int by_cost;                            /* the uniform grid runs as the cheaper */
 } ngridi_check;
 
 struct ngrid_sim {
@@ -275,6 +284,10 @@ void ngridi_check_reset(ngrid_sim *sim);
 /* Reads the lattice back, estimates the recall of every radius on a sample
  * and applies the controller's choice (radius, re-placement, fallback). */
 int ngridi_check_run(ngrid_sim *sim);
+/* Releases the events the check timed. */
+void ngridi_check_release(ngrid_sim *sim);
+/* Device ms from the start of first to the end of last (0 without first). */
+int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms);
 /* The method the step's search runs: the uniform grid while the neighborhood
  * grid falls back to it, else NGRID_PARAM_METHOD. */
 int ngridi_search_method(const ngrid_sim *sim);

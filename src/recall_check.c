@@ -6,7 +6,8 @@
  * gives, for every r at once. From it the controller picks the radius that
  * meets NGRID_PARAM_RECALL_TARGET, re-shapes and re-places the lattice when
  * a fresh placement would do better, and runs the exact uniform grid where
- * no window up to NGRIDI_MAX_RADIUS can. */
+ * no window up to NGRIDI_MAX_RADIUS can, or (NGRID_PARAM_LEAST_COST) where
+ * the uniform grid was timed cheaper than the window that would do. */
 #if !defined(_WIN32)
 #define _POSIX_C_SOURCE 199309L
 #endif
@@ -26,6 +27,14 @@
 /* A shape is re-chosen when an axis drifts this far from the ideal one. */
 #define SHAPE_DRIFT 0.1
 
+/* Checks between timings of the search not in use, as costs change with
+ * the scene: one interval in EXPLORE_CHECKS runs the dearer one. */
+#define EXPLORE_CHECKS 30
+
+/* The search in use gives way only to one timed this much cheaper, so that
+ * timing noise does not flip it at every check. */
+#define COST_MARGIN 0.9
+
 static double now_ms(void) {
 #if defined(_WIN32)
     return 1000.0 * (double)clock() / CLOCKS_PER_SEC;
@@ -44,8 +53,66 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->fallback_steps = 0;
     c->calm = 0;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
-        c->last_recall[r] = -1.0;
+        c->last_recall[r] = c->ms_ng[r] = -1.0;
+    c->ms_ug = -1.0;
+    c->checks_since_ug = c->checks_since_ng = 0;
+    c->by_cost = 0;
     c->rng = 0x6E67726964ull ^ sim->particle_count; /* the same run gives the same samples */
+}
+
+void ngridi_check_release(ngrid_sim *sim) {
+    ngridi_check *c = &sim->check;
+    if (c->timed_first) clReleaseEvent(c->timed_first);
+    if (c->timed_last) clReleaseEvent(c->timed_last);
+    c->timed_first = c->timed_last = NULL;
+}
+
+static double blend(double old, double ms) { return old < 0.0 ? ms : 0.5 * (old + ms); }
+
+/* Books the timed step's search under what ran in it. */
+static int harvest_timing(ngrid_sim *sim) {
+    ngridi_check *c = &sim->check;
+    c->checks_since_ug++;
+    c->checks_since_ng++;
+    if (!c->timed_first) return NGRID_OK;
+    double ms = 0.0;
+    int status = ngridi_event_span_ms(sim->ctx, c->timed_first, c->timed_last, &ms);
+    ngridi_check_release(sim);
+    if (status != NGRID_OK) return status;
+    if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
+        c->ms_ug = blend(c->ms_ug, ms);
+        c->checks_since_ug = 0;
+    } else if (c->timed_radius >= 1 && c->timed_radius <= NGRIDI_MAX_RADIUS) {
+        c->ms_ng[c->timed_radius] = blend(c->ms_ng[c->timed_radius], ms);
+        c->checks_since_ng = 0;
+    }
+    return NGRID_OK;
+}
+
+/* The window's search ms at radius r: the nearest timed radius's, scaled by
+ * window cells (the sort's share does not grow, so this errs dear); < 0 if
+ * no radius was timed. */
+static double window_cost(const ngridi_check *c, uint32_t dims, int r) {
+    int near = -1;
+    for (int t = 1; t <= NGRIDI_MAX_RADIUS; t++)
+        if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
+    if (near < 0) return -1.0;
+    return c->ms_ng[near] * pow((2.0 * r + 1.0) / (2.0 * near + 1.0), (double)dims);
+}
+
+/* Whether the uniform grid should run instead of the window of radius
+ * need, which meets the aim: when timed cheaper, and for one interval in
+ * EXPLORE_CHECKS, whichever is dearer, to keep both timings current. */
+static int uniform_grid_cheaper(const ngrid_sim *sim, int need) {
+    const ngridi_check *c = &sim->check;
+    double window = window_cost(c, sim->dims, need), grid = c->ms_ug;
+    if (window < 0.0) return 0; /* time the window first */
+    if (grid < 0.0) return 1;
+    int cheaper = c->fallback ? window >= COST_MARGIN * grid : grid < COST_MARGIN * window;
+    /* The window is re-timed only where its estimate leaves it a chance. */
+    if (cheaper && c->checks_since_ng >= EXPLORE_CHECKS && window < grid / COST_MARGIN) return 0;
+    if (!cheaper && !c->fallback && c->checks_since_ug >= EXPLORE_CHECKS) return 1;
+    return cheaper;
 }
 
 int ngridi_check_enabled(const ngrid_sim *sim) {
@@ -318,6 +385,7 @@ typedef struct check_choice {
     int radius;      /* the window from now on */
     int fallback;    /* the uniform grid from now on */
     int replace;     /* upload the fresh placement */
+    int by_cost;     /* the fallback is for cost, not for recall */
     int calm;        /* the next check's ngridi_check.calm */
     double estimate; /* recall of what runs now */
 } check_choice;
@@ -327,7 +395,7 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
     const ngridi_check *c = &sim->check;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-    check_choice out = {radius, 0, 0, 0, 1.0};
+    check_choice out = {radius, 0, 0, 0, 0, 1.0};
     if (target <= 0.0) {
         /* A fixed window: the fresh placement only where it sees more. */
         out.replace = fresh && (!valid || recall_at(fresh, radius) >= recall_at(current, radius));
@@ -344,6 +412,11 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
     if (need > NGRIDI_MAX_RADIUS) {
         /* No window reaches the aim: the uniform grid completes exactly. */
         out.fallback = 1;
+        out.replace = 0;
+        return out;
+    }
+    if (sim->iparam[NGRID_PARAM_LEAST_COST - 100] && uniform_grid_cheaper(sim, need)) {
+        out.fallback = out.by_cost = 1;
         out.replace = 0;
         return out;
     }
@@ -364,13 +437,16 @@ static int host_status(ngrid_sim *sim, int status) {
 }
 
 int ngridi_check_run(ngrid_sim *sim) {
-    double start = now_ms();
     ngridi_check *c = &sim->check;
+    /* The steps queued before are theirs, not the check's, to time. */
+    NGRIDI_CL(sim->ctx, clFinish(sim->ctx->queue));
+    double start = now_ms();
     uint32_t n = sim->particle_count, dims = sim->dims;
     check_scratch s;
     memset(&s, 0, sizeof s);
     int valid = sim->lattice_valid && !c->fallback;
-    int status = read_records(sim, &s);
+    int status = harvest_timing(sim);
+    if (status == NGRID_OK) status = read_records(sim, &s);
     uint32_t samples = n < NGRIDI_CHECK_SAMPLES ? n : NGRIDI_CHECK_SAMPLES;
     if (status == NGRID_OK) {
         s.sample = malloc((size_t)samples * sizeof *s.sample);
@@ -418,6 +494,7 @@ int ngridi_check_run(ngrid_sim *sim) {
         if (status == NGRID_OK) status = ngridi_sim_set_radius(sim, pick.radius);
         if (status == NGRID_OK) {
             c->fallback = pick.fallback;
+            c->by_cost = pick.by_cost;
             c->calm = pick.calm;
             c->estimate = pick.estimate;
             const double *kept = pick.replace ? fresh : (valid ? current : NULL);

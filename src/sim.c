@@ -50,22 +50,30 @@ static void release_events(ngrid_sim *sim) {
     }
 }
 
+/* Keeps event as the span's last (and first, if none yet): one reference
+ * for each slot it fills. */
+static void keep_span(cl_event *first, cl_event *last, cl_event event) {
+    if (!*first) {
+        clRetainEvent(event);
+        *first = event;
+    }
+    if (*last) clReleaseEvent(*last);
+    clRetainEvent(event);
+    *last = event;
+}
+
 int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase) {
     ngrid_context *ctx = sim->ctx;
     size_t global = local ? (items + local - 1) / local * local : items;
     int record = sim->recording && phase > 0;
+    int timed = sim->check.timing && (phase == NGRID_PHASE_ORGANIZE || phase == NGRID_PHASE_GATHER);
     cl_event event = NULL;
     NGRIDI_CL(ctx, clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global,
-                                          local ? &local : NULL, 0, NULL, record ? &event : NULL));
-    if (record) {
-        if (!sim->first_event[phase]) {
-            sim->first_event[phase] = event;
-            clRetainEvent(event);
-        } else {
-            clReleaseEvent(sim->last_event[phase]);
-        }
-        sim->last_event[phase] = event;
-    }
+                                          local ? &local : NULL, 0, NULL,
+                                          record || timed ? &event : NULL));
+    if (record) keep_span(&sim->first_event[phase], &sim->last_event[phase], event);
+    if (timed) keep_span(&sim->check.timed_first, &sim->check.timed_last, event);
+    if (event) clReleaseEvent(event);
     return NGRID_OK;
 }
 
@@ -179,6 +187,7 @@ void ngrid_sim_destroy(ngrid_sim *sim) {
     if (!sim) return;
     if (sim->ctx->queue) clFinish(sim->ctx->queue);
     release_events(sim);
+    ngridi_check_release(sim);
     release_buffers(sim);
     ngridi_hash_release(sim);
     ngridi_probe_release(sim);
@@ -476,7 +485,16 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
         }
         sim->recording = s + 1 == steps && sim->iparam[NGRID_PARAM_TIMINGS - 100];
         if (sim->recording) release_events(sim);
+        /* The step before a check is timed, so the check knows what its
+         * search costs (NGRID_PARAM_LEAST_COST). */
+        sim->check.timing = ngridi_check_enabled(sim) && sim->steps_done + 1 >= sim->check.next_step;
+        if (sim->check.timing) {
+            ngridi_check_release(sim);
+            sim->check.timed_method = ngridi_search_method(sim);
+            sim->check.timed_radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+        }
         int status = ngridi_method_search(sim, method);
+        sim->check.timing = 0;
         if (status == NGRID_OK) status = integrate(sim);
         sim->recording = 0;
         if (status != NGRID_OK) return status;
@@ -505,19 +523,21 @@ int ngrid_sim_read_contact_counts(ngrid_sim *sim, uint32_t *counts, size_t count
     return NGRID_OK;
 }
 
-/* Device time from the start of a phase's first kernel to the end of its last. */
-static int phase_span_ms(ngrid_sim *sim, int phase, double *ms) {
+int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms) {
     *ms = 0.0;
-    if (!sim->first_event[phase]) return NGRID_OK;
-    ngrid_context *ctx = sim->ctx;
+    if (!first) return NGRID_OK;
     cl_ulong start = 0, end = 0;
-    NGRIDI_CL(ctx, clWaitForEvents(1, &sim->last_event[phase]));
-    NGRIDI_CL(ctx, clGetEventProfilingInfo(sim->first_event[phase], CL_PROFILING_COMMAND_START,
-                                           sizeof start, &start, NULL));
-    NGRIDI_CL(ctx, clGetEventProfilingInfo(sim->last_event[phase], CL_PROFILING_COMMAND_END,
-                                           sizeof end, &end, NULL));
+    NGRIDI_CL(ctx, clWaitForEvents(1, &last));
+    NGRIDI_CL(ctx, clGetEventProfilingInfo(first, CL_PROFILING_COMMAND_START, sizeof start, &start,
+                                           NULL));
+    NGRIDI_CL(ctx, clGetEventProfilingInfo(last, CL_PROFILING_COMMAND_END, sizeof end, &end, NULL));
     *ms = end > start ? (double)(end - start) * 1e-6 : 0.0;
     return NGRID_OK;
+}
+
+/* Device time from the start of a phase's first kernel to the end of its last. */
+static int phase_span_ms(ngrid_sim *sim, int phase, double *ms) {
+    return ngridi_event_span_ms(sim->ctx, sim->first_event[phase], sim->last_event[phase], ms);
 }
 
 int ngrid_sim_phase_ms(ngrid_sim *sim, int phase, double *ms) {

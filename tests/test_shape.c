@@ -195,14 +195,16 @@ static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
     return v;
 }
 
-/* The default configuration on a collapsing block: the recall target holds
- * against the exact search at every sample, the estimate tracks it, and the
- * lattice follows the block into a layer. */
+/* The default recall target on a collapsing block, windows only (no
+ * switch for cost): the target holds against the exact search at every
+ * sample, the estimate tracks it, and the lattice follows the block into a
+ * layer. */
 static void test_collapse_holds_recall_target(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
     ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99)); /* the default */
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     uint32_t start[3], end[3];
     NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));
@@ -261,6 +263,41 @@ static void test_fallback_and_fixed_radius(void **state) {
     ngrid_sim_destroy(sim);
 }
 
+/* LEAST_COST times the uniform grid as soon as the window is timed (the
+ * check after the first), so it has run it by step 20, and the target still
+ * holds; LEAST_COST 0 runs the window only and repeats bit for bit. */
+static void test_least_cost(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 4096;
+    float *a = ngt_alloc(sizeof(float) * n * 3), *b = ngt_alloc(sizeof(float) * n * 3);
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99));
+    int64_t least = -1;
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_LEAST_COST, &least));
+    assert_int_equal(least, 1); /* the default */
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+    NGT_OK(ctx, ngrid_sim_step(sim, 20));
+    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) >= 10.0);
+    for (int s = 0; s < 10; s++) {
+        NGT_OK(ctx, ngrid_sim_step(sim, 20));
+        assert_true(metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) >= 0.99);
+    }
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    for (int run = 0; run < 2; run++) {
+        NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+        NGT_OK(ctx, ngrid_sim_step(sim, 200));
+        assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+        NGT_OK(ctx, ngrid_sim_read_state(sim, run ? b : a, NULL, n));
+    }
+    assert_memory_equal(a, b, sizeof(float) * n * 3);
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 2));
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_LEAST_COST, &least));
+    assert_int_equal(least, 0);
+    free(a);
+    free(b);
+    ngrid_sim_destroy(sim);
+}
+
 /* Switching to the cubic lattice re-places the same particles at once. */
 static void test_switch_to_cubic(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
@@ -289,6 +326,7 @@ int main(void) {
         cmocka_unit_test(test_gather_odd_shapes_equals_brute),
         cmocka_unit_test(test_collapse_holds_recall_target),
         cmocka_unit_test(test_fallback_and_fixed_radius),
+        cmocka_unit_test(test_least_cost),
         cmocka_unit_test(test_switch_to_cubic),
     };
     return cmocka_run_group_tests(tests, ngt_group_setup, ngt_group_teardown);

@@ -183,6 +183,13 @@ typedef struct ngrid_sim ngrid_sim;
  * reaches it, runs the exact uniform grid instead until one does. 0: the
  * fixed NG_RADIUS of the first release. */
 #define NGRID_PARAM_RECALL_TARGET 218
+/* With a recall target, 1 (default): the exact uniform grid also runs where
+ * it was timed cheaper on this device than the window that meets the target
+ * (each is timed every few hundred steps), so the target costs the least
+ * this device allows; the choice follows timings, so runs may differ. 0:
+ * the uniform grid only where no window can meet the target: the same run
+ * repeats bit for bit. */
+#define NGRID_PARAM_LEAST_COST 111
 
 /* Scenes (ngrid_sim_load_scene). */
 #define NGRID_SCENE_PAPER 1     /* the NVIDIA sample's cubic lattice, jittered */
