@@ -21,7 +21,8 @@ for arg in "$@"; do
 done
 
 packages=(build-essential cmake pkg-config ocl-icd-opencl-dev opencl-headers pocl-opencl-icd
-          clinfo libcmocka-dev python3 python3-numpy libglfw3-dev libgl-dev libpng-dev
+          clinfo libcmocka-dev python3 python3-numpy python3-pytest python3-venv python3-pip
+          libglfw3-dev libgl-dev libpng-dev
           xvfb xauth libgl1-mesa-dri
           valgrind clang libclang-rt-dev) # .ci/run: memcheck, and libFuzzer for tests/fuzz
 missing=()
@@ -36,10 +37,19 @@ if [ ${#missing[@]} -gt 0 ]; then
     DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq "${missing[@]}" >/dev/null
 fi
 # The python3 on PATH may be a pyenv one that does not see Debian's
-# python3-numpy: give that interpreter its own numpy (tests/test_ffi.py).
-if ! python3 -c 'import numpy' 2>/dev/null; then
-    echo "setup.sh: installing numpy for $(command -v python3)" >&2
-    python3 -m pip install -q numpy
+# python3-numpy and python3-pytest: give that interpreter its own
+# (tests/python). Its venv module must work too: test_python_install and
+# .ci/run pip-install the package into fresh venvs (pip fetches the build
+# backend, scikit-build-core, into an isolated build environment itself).
+for module in numpy pytest; do
+    if ! python3 -c "import $module" 2>/dev/null; then
+        echo "setup.sh: installing $module for $(command -v python3)" >&2
+        python3 -m pip install -q "$module"
+    fi
+done
+if ! python3 -c 'import ensurepip, venv' 2>/dev/null; then
+    echo "setup.sh: $(command -v python3) has no working venv module (python3-venv)" >&2
+    exit 1
 fi
 
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DNGRID_WERROR="$werror" "${extra[@]}"
