@@ -278,6 +278,9 @@ class Simulation:
     walls = _IntParam("WALLS", "1: the box's walls collide; 0: an open box")
     timings = _IntParam("TIMINGS", "1: keep per-phase device timings for phase_ms; 0: none")
     lattice = _IntParam("LATTICE", "AUTO (shape follows the particles; default) or CUBIC")
+    least_cost = _IntParam("LEAST_COST", "with a recall target, 1 (default): the uniform grid "
+                           "also runs where it was timed cheaper than the window that meets "
+                           "the target; 0: only where no window can (runs repeat bit for bit)")
     time_step = _FloatParam("TIME_STEP", "dt (default 0.5)")
     particle_radius = _FloatParam("PARTICLE_RADIUS", "R (default 1/64 in 3D, 1/512 in 2D)")
     spring = _FloatParam("SPRING", "contact spring (default 0.5)")
