@@ -64,4 +64,5 @@ __all__ = [
     "status_string",
     "version_number",
     "version_string",
-] + sorted(name[len("NGRID_"):] for name in CONSTANTS)
+]
+__all__ += sorted(name[len("NGRID_"):] for name in CONSTANTS)

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import ctypes
-from typing import List, NamedTuple, Tuple, Union
+from dataclasses import dataclass
+from typing import List, Tuple, Union
 
 from . import _checks, _loader
 from ._checks import members
@@ -46,7 +47,8 @@ def device_name(index: int) -> str:
     return _loader.text(buf.value)
 
 
-class Device(NamedTuple):
+@dataclass(frozen=True)
+class Device:
     """One OpenCL device, as :func:`devices` lists it.
 
     ``index`` opens it (``ngrid.Context(device.index)``); ``platform`` and

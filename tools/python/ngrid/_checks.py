@@ -90,6 +90,12 @@ def array(
             "%s must be a numpy array of dtype %s and shape %s, not %s (use np.asarray(x, "
             "dtype=np.%s))" % (what, want.name, shape, type(arr).__name__, want.name)
         )
+    return _layout(arr, shape, want, what, writable)
+
+
+def _layout(
+    arr: np.ndarray, shape: Tuple[int, ...], want: np.dtype, what: str, writable: bool
+) -> np.ndarray:
     if arr.dtype != want:
         raise ValueError(
             "%s has dtype %s; it must be %s (native byte order)" % (what, arr.dtype.str, want.name)
