@@ -11,6 +11,7 @@ from conftest import N
 
 def states_by_step(ctx, dims, scene, seed, chunks, metrics):
     with ctx.simulation(N, dims) as sim:
+        sim.least_cost = 0  # the method follows the recall target only, not timings
         sim.load_scene(scene, seed=seed)
         out, done = [], 0
         for count in chunks:
@@ -27,6 +28,7 @@ def test_run_yields_the_states_of_repeated_step(ctx, dims, every, steps):
     chunks = [every] * (steps // every) + ([steps % every] if steps % every else [])
     expected = states_by_step(ctx, dims, "DAM", 3, chunks, metrics)
     with ctx.simulation(N, dims) as sim:
+        sim.least_cost = 0
         sim.load_scene("DAM", seed=3)
         start = sim.positions
         frames = []

@@ -116,6 +116,7 @@ def test_deterministic(ctx):
     results = []
     for _ in range(2):
         with ctx.simulation(N, 3) as sim:
+            sim.least_cost = 0  # else the method may follow timings (ngrid.h)
             sim.load_scene("CLUSTERED", seed=5)
             sim.step(4)
             results.append(sim.read_state())

@@ -404,8 +404,9 @@ class Simulation:
         positions, velocities, metrics)`` after every ``every`` steps and
         after the last one (``step`` counts from the start of this run).
 
-        The states are those that ``step(every)`` and ``read_state()`` give,
-        bit for bit, and ``metrics`` holds :meth:`measure` of each metric
+        The states are those that ``step(every)`` and ``read_state()`` give
+        (bit for bit where runs repeat: with ``least_cost = 0`` the method
+        does not follow timings), and ``metrics`` holds :meth:`measure` of each metric
         asked for (names or values; ``CONTACT_RECALL`` runs an exact search
         at each yield, ``RECALL_ESTIMATE`` costs nothing but gives
         NgridError(ERR_STATE) before the library's first recall check).
