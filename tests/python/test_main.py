@@ -26,10 +26,12 @@ def test_lists_devices_and_runs_the_demo(tmp_path):
     for device in ngrid.devices():
         assert "  %d: %s\n" % (device.index, device) in out
     line = re.search(r"^  ([0-9.]+) ms/step, contact recall ([0-9.]+) \(exact\), "
-                     r"estimate ([0-9.]+), window radius (\d)$", out, flags=re.M)
+                     r"estimate ([0-9.]+), window radius (\d), (\d+) of 11 steps on the exact "
+                     r"uniform grid$", out, flags=re.M)
     assert line, out
     assert float(line.group(1)) > 0
     assert 0 < float(line.group(2)) <= 1 and 0 < float(line.group(3)) <= 1
+    assert 1 <= int(line.group(4)) <= 8 and int(line.group(5)) <= 11
     assert proc.stderr == ""
 
 

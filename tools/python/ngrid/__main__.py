@@ -1,8 +1,9 @@
 """``python -m ngrid``: checks an install in one line.
 
 Lists the OpenCL devices, then runs a short timed demo (the PAPER scene on
-the default device) and prints its ms per step, the exact contact recall and
-the library's own running estimate. Exit status 0 on success, 1 when there
+the default device) and prints its ms per step, the exact contact recall,
+the library's own running estimate, the window radius the recall target
+chose and how many steps ran the exact uniform grid instead. Exit status 0 on success, 1 when there
 is no device or a call fails.
 
     python -m ngrid [--device SPEC] [--particles N] [--steps S] [--dims 2|3] [--list]
@@ -31,8 +32,10 @@ def _demo(args: argparse.Namespace) -> None:
         ms = (time.perf_counter() - start) * 1e3 / max(args.steps, 1)
         recall = sim.measure("CONTACT_RECALL")
         estimate = sim.measure("RECALL_ESTIMATE")
-        print("  %.3f ms/step, contact recall %.4f (exact), estimate %.4f, window radius %d"
-              % (ms, recall, estimate, sim.ng_radius))
+        fallback = sim.measure("FALLBACK_STEPS")
+        print("  %.3f ms/step, contact recall %.4f (exact), estimate %.4f, window radius %d, "
+              "%d of %d steps on the exact uniform grid"
+              % (ms, recall, estimate, sim.ng_radius, fallback, args.steps + 1))
 
 
 def main(argv: Optional[List[str]] = None) -> int:
