@@ -32,9 +32,35 @@ uint32_t ngridi_lattice_capacity(uint32_t n, uint32_t dims) {
     return (uint32_t)(cubic_cells > spare ? cubic_cells : spare);
 }
 
-static int compare_floats(const void *a, const void *b) {
-    float x = *(const float *)a, y = *(const float *)b;
-    return (x > y) - (x < y);
+/* The k-th smallest of v[0..count) (Hoare's selection; v is reordered):
+ * linear on average where a sort would be n log n, for two percentiles. */
+static float select_kth(float *v, uint32_t count, uint32_t k) {
+    uint32_t lo = 0, hi = count - 1;
+    while (lo < hi) {
+        float pivot = v[lo + (hi - lo) / 2];
+        uint32_t i = lo, j = hi;
+        while (i <= j) {
+            while (v[i] < pivot)
+                i++;
+            while (v[j] > pivot)
+                j--;
+            if (i <= j) {
+                float t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                i++;
+                if (j == 0) break;
+                j--;
+            }
+        }
+        if (k <= j)
+            hi = j;
+        else if (k >= i)
+            lo = i;
+        else
+            return v[k];
+    }
+    return v[k];
 }
 
 /* Sample size for the extents' percentiles: enough for 0.5% tails. */
@@ -59,9 +85,8 @@ void ngridi_lattice_shape_auto(const float *pos, uint32_t n, uint32_t dims, doub
                 uint32_t id = samples == n ? i : (uint32_t)(ngridi_splitmix64(&rng) % n);
                 axis_values[i] = pos[(size_t)id * dims + a];
             }
-            qsort(axis_values, samples, sizeof *axis_values, compare_floats);
-            lo = axis_values[(size_t)(0.005 * (samples - 1))];
-            hi = axis_values[(size_t)(0.995 * (samples - 1) + 0.5)];
+            lo = select_kth(axis_values, samples, (uint32_t)(0.005 * (samples - 1)));
+            hi = select_kth(axis_values, samples, (uint32_t)(0.995 * (samples - 1) + 0.5));
         }
         extent[a] = hi - lo + 2.0 * radius;
     }
