@@ -182,6 +182,67 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
     overlap[i] = deepest;
 }
 
+/* The neighborhood grid's recall check (src/exact_contacts.c), on records
+ * the uniform grid has put in cell order: every exact contact of every
+ * particle, binned by the lattice distance (Chebyshev, in cells) between
+ * the two particles' lattice cells (cell_of, by id; lattice lx x ly x ...),
+ * the last of NG_CHECK_BINS bins holding the farther ones; and those at
+ * distance >= edge listed as (id, other id, distance) up to `capacity`,
+ * their number in found_count[0] even past it. */
+__kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
+                               uint records, ngrid_grid G, ngrid_physics P,
+                               __global const uint *cell_of, uint lx, uint ly, uint edge,
+                               __global uint *bins, __global uint *found,
+                               __global uint *found_count, uint capacity) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    float4 p = pos[i];
+    uint id = record_id(p);
+    if (id >= P.particle_count) return;
+    uint own = cell_of[id];
+    int ox = (int)(own % lx), oy = (int)((own / lx) % ly), oz = (int)(own / (lx * ly));
+    uint hist[NG_CHECK_BINS];
+    for (int b = 0; b < NG_CHECK_BINS; b++)
+        hist[b] = 0u;
+    int4 c = grid_cell(p, G);
+    int x0 = max(c.x - 1, 0), x1 = min(c.x + 1, (int)G.size[0] - 1);
+    int y0 = max(c.y - 1, 0), y1 = min(c.y + 1, (int)G.size[1] - 1);
+#if NG_DIMS == 3
+    int z0 = max(c.z - 1, 0), z1 = min(c.z + 1, (int)G.size[2] - 1);
+#else
+    int z0 = 0, z1 = 0;
+#endif
+    float collide_dist = 2.0f * P.radius;
+    for (int z = z0; z <= z1; z++) {
+        for (int y = y0; y <= y1; y++) {
+            uint row = grid_index((int4)(0, y, z, 0), G);
+            uint end = cell_first[row + (uint)x1 + 1u];
+            for (uint j = cell_first[row + (uint)x0]; j < end; j++) {
+                if (j == i) continue;
+                float4 q = pos[j];
+                float4 rel_pos = dims_mask(q - p), n;
+                float dist;
+                uint other = record_id(q);
+                if (!shape_contact(rel_pos, collide_dist, id, other, &n, &dist, P)) continue;
+                uint at = cell_of[other];
+                int dx = abs((int)(at % lx) - ox), dy = abs((int)((at / lx) % ly) - oy);
+                int dz = abs((int)(at / (lx * ly)) - oz);
+                uint d = (uint)max(dx, max(dy, dz));
+                hist[min(d, (uint)NG_CHECK_BINS - 1u)]++;
+                if (d < edge) continue;
+                uint slot = atomic_inc(found_count);
+                if (slot < capacity) {
+                    found[3 * slot] = id;
+                    found[3 * slot + 1] = other;
+                    found[3 * slot + 2] = d;
+                }
+            }
+        }
+    }
+    for (int b = 0; b < NG_CHECK_BINS; b++)
+        if (hist[b]) atomic_add(&bins[b], hist[b]);
+}
+
 /* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
 #if NG_ROW_WIDTH == 16 /* metrics of a neighborhood-grid variant (its UG runs 8) */
 #define LANES_OF(a, c)                                                                             \

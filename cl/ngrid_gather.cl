@@ -151,3 +151,45 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     impulse[c] = sum;
     counts[id] = touching;
 }
+
+/* Exact completion (src/completion.c): each particle's cell, by id, so that
+ * the completion finds the records of the ids it lists. */
+__kernel void ngrid_cell_of(__global const float4 *pos, __global uint *cell_of, uint cells,
+                            uint particle_count) {
+    uint c = get_global_id(0);
+    if (c >= cells) return;
+    uint id = record_id(pos[c]);
+    if (id < particle_count) cell_of[id] = c;
+}
+
+/* The contacts the last recall check found at or beyond the window's edge,
+ * listed by id: owner k's partners are partners[start[k] .. start[k + 1]).
+ * Each owner adds, to its own impulse and count, those that lie beyond the
+ * window now (the gather has the others), so nothing is counted twice; the
+ * lists hold both directions of each pair, so impulses stay equal and
+ * opposite. */
+__kernel void ngrid_complete(__global const float4 *pos, __global const float4 *vel,
+                             __global float4 *impulse, __global uint *counts,
+                             __global const uint *cell_of, __global const uint *owners,
+                             __global const uint *start, uint owner_count,
+                             __global const uint *partners, uint lx, uint ly, int radius_cells,
+                             ngrid_physics P) {
+    uint k = get_global_id(0);
+    if (k >= owner_count) return;
+    uint id = owners[k], c = cell_of[id];
+    float4 p = pos[c], v = vel[c];
+    int cx = (int)(c % lx), cy = (int)((c / lx) % ly), cz = (int)(c / (lx * ly));
+    float collide_dist = 2.0f * P.radius;
+    float4 sum = (float4)(0.0f);
+    uint touching = 0;
+    for (uint e = start[k]; e < start[k + 1]; e++) {
+        uint j = cell_of[partners[e]];
+        int dx = abs((int)(j % lx) - cx), dy = abs((int)((j / lx) % ly) - cy);
+        int dz = abs((int)(j / (lx * ly)) - cz);
+        if (max(dx, max(dy, dz)) <= radius_cells) continue;
+        visit(pos, vel, j, p, v, id, collide_dist, &sum, &touching, P);
+    }
+    sum.w = (float)touching;
+    impulse[c] += sum;
+    counts[id] += touching;
+}

@@ -187,3 +187,30 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     size_t items = lanes ? ((size_t)records + width - 1) / width : records;
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }
+
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins, cl_mem found,
+                      cl_mem found_count, cl_uint capacity) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->hash_check;
+    ngridi_grid grid;
+    grid_shape(sim, &grid);
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1];
+    cl_uint arg = 0;
+    cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
+    err |= clSetKernelArg(k, arg++, sizeof records, &records);
+    err |= clSetKernelArg(k, arg++, sizeof grid, &grid);
+    err |= clSetKernelArg(k, arg++, sizeof phys, &phys);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &cell_of);
+    err |= clSetKernelArg(k, arg++, sizeof lx, &lx);
+    err |= clSetKernelArg(k, arg++, sizeof ly, &ly);
+    err |= clSetKernelArg(k, arg++, sizeof edge, &edge);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &bins);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &found);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &found_count);
+    err |= clSetKernelArg(k, arg++, sizeof capacity, &capacity);
+    NGRIDI_CL(ctx, err);
+    return ngridi_enqueue(sim, k, records, 0, 0);
+}

@@ -64,13 +64,16 @@ typedef struct ngridi_kernels {
     cl_kernel force_error_values;
     cl_kernel reduce; /* partial sums or maxima per work-group */
     cl_kernel counts_values;
+    cl_kernel hash_check; /* recall check: exact contacts by lattice distance (uniform grid) */
+    cl_kernel cell_of;    /* exact completion: each id's cell */
+    cl_kernel complete;   /* exact completion: listed contacts beyond the window */
     /* Last (release_kernels counts the kernels up to it): NG_ROW_WIDTH of this
      * variant, which sizes its lane kernels' launches. */
     uint32_t lane_width;
 } ngridi_kernels;
 /* How many cl_kernel members come before lane_width (program.c checks its
  * table against it at compile time). */
-#define NGRIDI_KERNEL_COUNT 25
+#define NGRIDI_KERNEL_COUNT 28
 
 /* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
 typedef struct ngridi_grid {
@@ -129,7 +132,28 @@ enum { NGRIDI_IPARAMS = 12 };
 enum { NGRIDI_FPARAMS = 19 };
 
 #define NGRIDI_MAX_RADIUS 8
+/* Windows up to this radius are compiled for their radius (unrolled, as
+ * ROW_UNROLL in cl/ngrid_gather_rows.cl); larger ones share one build. */
+#define NGRIDI_UNROLLED_MAX_RADIUS 3
 #define NGRIDI_MAX_RADIUS_SLOTS (NGRIDI_MAX_RADIUS + 1)
+/* The recall check's lattice-distance bins, 0..NGRIDI_MAX_RADIUS + 1, the
+ * last holding the farther ones (NG_CHECK_BINS in cl/hash.cl). */
+#define NGRIDI_CHECK_BINS (NGRIDI_MAX_RADIUS + 2)
+
+/* Most contacts beyond the window one exact check lists: far more than a
+ * window meeting its target leaves (below 0.5% of the contacts). */
+#define NGRIDI_EXACT_FOUND_CAP(n) ((n) / 8 + 1024)
+
+/* Exact completion of the window (completion.c): contacts by id that the
+ * last check found at or beyond the window's edge. */
+typedef struct ngridi_completion {
+    cl_mem cell_of;       /* n: each id's cell, from the records */
+    cl_mem owners, start; /* owner_count ids, and their lists' offsets (+1) */
+    cl_mem partners;      /* partner_capacity ids */
+    uint32_t owner_count; /* 0: nothing to complete */
+    size_t partner_capacity;
+    cl_mem bins, found, found_count; /* the exact check's (ngridi_exact_contacts) */
+} ngridi_completion;
 
 /* The recall check and what it decided (recall_check.c). */
 typedef struct ngridi_check {
@@ -140,16 +164,16 @@ typedef struct ngridi_check {
     uint64_t fallback_steps; /* steps run on the uniform grid since the state was set */
     int fallback;            /* the uniform grid runs until a window reaches the target */
     int calm;                /* checks in a row that allowed a smaller radius */
+    uint32_t interval;       /* steps from this check to the next */
     double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
     /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of
      * one step's organize and gather, timed on the step before a check. */
-    int timing;                             /* this step's search is timed */
-    cl_event timed_first, timed_last;       /* its first and last kernels */
-    int timed_method, timed_radius;         /* what ran in it */
-    double ms_ug;                           /* the uniform grid's; < 0: not yet timed */
-    double ms_ng[NGRIDI_MAX_RADIUS_SLOTS];  /* the window's, by radius; < 0: not yet */
-    uint32_t checks_since_ug, checks_since_ng; /* since each was last timed */
-    int by_cost;                            /* the uniform grid runs as the cheaper */
+    int timing;                            /* this step's search is timed */
+    cl_event timed_first, timed_last;      /* its first and last kernels */
+    int timed_method, timed_radius;        /* what ran in it */
+    double ms_ug;                          /* the uniform grid's; < 0: not yet timed */
+    double ms_ng[NGRIDI_MAX_RADIUS_SLOTS]; /* the window's, by radius; < 0: not yet */
+    uint64_t ug_timed_at, ng_timed_at;     /* steps_done when each was last timed */
 } ngridi_check;
 
 struct ngrid_sim {
@@ -183,6 +207,7 @@ struct ngrid_sim {
     ngridi_hash_buffers hash;
     ngridi_probe_buffers probe;
     ngridi_check check;
+    ngridi_completion completion;
 
     const ngridi_kernels *kernels; /* the current variant's, owned by the context */
     uint64_t steps_done;
@@ -274,8 +299,10 @@ int ngridi_lattice_place(const float *pos, uint32_t n, uint32_t dims, const uint
 
 /* ---- the recall check (recall_check.c) ---- */
 
-#define NGRIDI_CHECK_EVERY 10     /* steps between checks */
-#define NGRIDI_CHECK_SAMPLES 4096 /* particles whose exact contacts a check finds */
+#define NGRIDI_CHECK_EVERY 10          /* steps between checks */
+#define NGRIDI_CHECK_EVERY_MAX 40      /* a steady window's longest interval (recall_check.c) */
+#define NGRIDI_FALLBACK_CHECK_EVERY 50 /* on the uniform grid, which has no recall to guard */
+#define NGRIDI_CHECK_SAMPLES 4096      /* particles whose exact contacts a check finds */
 
 /* Whether checks run: the neighborhood grid with LATTICE_AUTO or a recall target. */
 int ngridi_check_enabled(const ngrid_sim *sim);
@@ -325,6 +352,10 @@ void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *
 int ngridi_hash_organize(ngrid_sim *sim, int phase);
 /* 27-cell collide into sim->force, sim->counts and the overlap buffer. */
 int ngridi_hash_collide(ngrid_sim *sim);
+/* On records ngridi_hash_organize ordered: the recall check's kernel
+ * (ngrid_hash_check in cl/hash.cl), cell_of mapping ids to the lattice. */
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins, cl_mem found,
+                      cl_mem found_count, cl_uint capacity);
 /* All pairs into sim->force, sim->counts and the overlap buffer. */
 int ngridi_brute_collide(ngrid_sim *sim);
 /* Allocates the uniform grid's buffers if they are missing. */
@@ -337,6 +368,23 @@ int ngridi_method_search(ngrid_sim *sim, int method);
 /* ---- metrics (metrics.c) ---- */
 
 void ngridi_probe_release(ngrid_sim *sim);
+
+/* Exact completion (completion.c): set replaces the lists (owner k's
+ * partners are partners[start[k] .. start[k + 1]), both directions of every
+ * pair); enqueue adds them after a gather; clear drops them. */
+int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t *start,
+                          uint32_t owner_count, const uint32_t *partners);
+int ngridi_completion_enqueue(ngrid_sim *sim);
+/* The exact contacts of every particle, found on the device by the uniform
+ * grid without disturbing the lattice: hist gets their number by lattice
+ * distance (NGRIDI_CHECK_BINS, the last the farther), and *found (malloc'ed,
+ * the caller frees it) the *found_count (id, other id, distance) triples at
+ * distance >= edge, sorted; *found_count is UINT32_MAX when there were more
+ * than NGRIDI_EXACT_FOUND_CAP(n) (and *found NULL). */
+int ngridi_exact_contacts(ngrid_sim *sim, uint32_t edge, double hist[NGRIDI_CHECK_BINS],
+                          uint32_t **found, uint32_t *found_count);
+void ngridi_completion_clear(ngrid_sim *sim);
+void ngridi_completion_release(ngrid_sim *sim);
 
 /* ---- scenes (scenes.c) ---- */
 

@@ -68,8 +68,11 @@ uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
 }
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
-    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d",
-             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS);
+    snprintf(buf, cap,
+             "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d "
+             "-DNG_CHECK_BINS=%d",
+             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS,
+             NGRIDI_CHECK_BINS);
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
@@ -80,7 +83,13 @@ void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *
 #define IP(name) iparam[NGRID_PARAM_##name - 100]
     int gravity =
         FP(GRAVITY_X) != 0 || FP(GRAVITY_Y) != 0 || (sim->dims == 3 && FP(GRAVITY_Z) != 0);
-    append(buf, cap, " -DNG_SPECIALIZED -DNG_RADIUS=%d", (int)IP(NG_RADIUS));
+    append(buf, cap, " -DNG_SPECIALIZED", 0);
+    /* Only the windows the gathers unroll get a build of their own: larger
+     * ones run the same loops at a run-time radius (the same bits), and the
+     * recall target moves among them, each new build a compile (measured:
+     * 27-47 ms/step over the 50 steps in which one first ran, PoCL). */
+    if (IP(NG_RADIUS) <= NGRIDI_UNROLLED_MAX_RADIUS)
+        append(buf, cap, " -DNG_RADIUS=%d", (int)IP(NG_RADIUS));
     append(buf, cap, " -DNG_INTEGRATOR=%d", (int)IP(INTEGRATOR));
     append(buf, cap, " -DNG_SHAPE=%d", (int)IP(SHAPE));
     append(buf, cap, " -DNG_FEAT_GRAVITY=%d", gravity);
@@ -332,5 +341,6 @@ int ngridi_ng_gather(ngrid_sim *sim) {
     cl_uint width = k->lane_width;
     size_t items = rows ? (size_t)(lx + width - 1) / width * ly * lz : cells;
     size_t group = rows ? ngridi_lane_group(ctx, g) : 0;
-    return status == NGRID_OK ? ngridi_enqueue(sim, g, items, group, NGRID_PHASE_GATHER) : status;
+    if (status == NGRID_OK) status = ngridi_enqueue(sim, g, items, group, NGRID_PHASE_GATHER);
+    return status == NGRID_OK ? ngridi_completion_enqueue(sim) : status;
 }

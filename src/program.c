@@ -123,7 +123,10 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_gather", &k->gather},
                  {"ngrid_pack", &k->pack},
                  {"ngrid_gather_rows", &k->gather_rows},
-                 {"ngrid_integrate", &k->integrate}};
+                 {"ngrid_integrate", &k->integrate},
+                 {"ngrid_hash_check", &k->hash_check},
+                 {"ngrid_cell_of", &k->cell_of},
+                 {"ngrid_complete", &k->complete}};
     /* Every kernel member of ngridi_kernels, and only those, is in the table. */
     typedef char table_covers_every_kernel[sizeof table / sizeof table[0] == NGRIDI_KERNEL_COUNT &&
                                                    offsetof(ngridi_kernels, lane_width) ==

@@ -19,7 +19,7 @@
 #include "internal.h"
 
 /* Lattice distances binned up to here; the last bin is "farther". */
-#define DISTANCE_BINS (NGRIDI_MAX_RADIUS + 2)
+#define DISTANCE_BINS NGRIDI_CHECK_BINS
 
 /* Checks in a row that allow a smaller radius before it is lowered. */
 #define CALM_CHECKS 3
@@ -27,9 +27,9 @@
 /* A shape is re-chosen when an axis drifts this far from the ideal one. */
 #define SHAPE_DRIFT 0.1
 
-/* Checks between timings of the search not in use, as costs change with
- * the scene: one interval in EXPLORE_CHECKS runs the dearer one. */
-#define EXPLORE_CHECKS 30
+/* Steps between timings of the search not in use, as costs change with the
+ * scene: one check interval in EXPLORE_STEPS runs the dearer one. */
+#define EXPLORE_STEPS 300
 
 /* The search in use gives way only to one timed this much cheaper, so that
  * timing noise does not flip it at every check. */
@@ -52,11 +52,12 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->fallback = 0;
     c->fallback_steps = 0;
     c->calm = 0;
+    c->interval = NGRIDI_CHECK_EVERY;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
         c->last_recall[r] = c->ms_ng[r] = -1.0;
     c->ms_ug = -1.0;
-    c->checks_since_ug = c->checks_since_ng = 0;
-    c->by_cost = 0;
+    ngridi_completion_clear(sim);
+    c->ug_timed_at = c->ng_timed_at = sim->steps_done;
     c->rng = 0x6E67726964ull ^ sim->particle_count; /* the same run gives the same samples */
 }
 
@@ -72,8 +73,6 @@ static double blend(double old, double ms) { return old < 0.0 ? ms : 0.5 * (old 
 /* Books the timed step's search under what ran in it. */
 static int harvest_timing(ngrid_sim *sim) {
     ngridi_check *c = &sim->check;
-    c->checks_since_ug++;
-    c->checks_since_ng++;
     if (!c->timed_first) return NGRID_OK;
     double ms = 0.0;
     int status = ngridi_event_span_ms(sim->ctx, c->timed_first, c->timed_last, &ms);
@@ -81,10 +80,10 @@ static int harvest_timing(ngrid_sim *sim) {
     if (status != NGRID_OK) return status;
     if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
         c->ms_ug = blend(c->ms_ug, ms);
-        c->checks_since_ug = 0;
+        c->ug_timed_at = sim->steps_done;
     } else if (c->timed_radius >= 1 && c->timed_radius <= NGRIDI_MAX_RADIUS) {
         c->ms_ng[c->timed_radius] = blend(c->ms_ng[c->timed_radius], ms);
-        c->checks_since_ng = 0;
+        c->ng_timed_at = sim->steps_done;
     }
     return NGRID_OK;
 }
@@ -102,7 +101,7 @@ static double window_cost(const ngridi_check *c, uint32_t dims, int r) {
 
 /* Whether the uniform grid should run instead of the window of radius
  * need, which meets the aim: when timed cheaper, and for one interval in
- * EXPLORE_CHECKS, whichever is dearer, to keep both timings current. */
+ * EXPLORE_STEPS, whichever is dearer, to keep both timings current. */
 static int uniform_grid_cheaper(const ngrid_sim *sim, int need) {
     const ngridi_check *c = &sim->check;
     double window = window_cost(c, sim->dims, need), grid = c->ms_ug;
@@ -110,8 +109,9 @@ static int uniform_grid_cheaper(const ngrid_sim *sim, int need) {
     if (grid < 0.0) return 1;
     int cheaper = c->fallback ? window >= COST_MARGIN * grid : grid < COST_MARGIN * window;
     /* The window is re-timed only where its estimate leaves it a chance. */
-    if (cheaper && c->checks_since_ng >= EXPLORE_CHECKS && window < grid / COST_MARGIN) return 0;
-    if (!cheaper && !c->fallback && c->checks_since_ug >= EXPLORE_CHECKS) return 1;
+    uint64_t now = sim->steps_done;
+    if (cheaper && now - c->ng_timed_at >= EXPLORE_STEPS && window < grid / COST_MARGIN) return 0;
+    if (!cheaper && !c->fallback && now - c->ug_timed_at >= EXPLORE_STEPS) return 1;
     return cheaper;
 }
 
@@ -130,11 +130,17 @@ int ngridi_search_method(const ngrid_sim *sim) {
 
 /* ---- exact contacts of the sample (host) ---- */
 
+/* Particles by bucket of a hashed grid of cells 2R wide. Each slot keeps
+ * its cell's key and its position beside its id, so that a neighbour scan
+ * reads slots in order (measured: the scan over every particle of the 3D
+ * paper pile, 32,768, took 30-47 ms reading them through the ids). */
 typedef struct host_grid {
     double cell;
     uint32_t mask;       /* table size - 1 */
-    uint32_t *start;     /* mask + 2 entries: bucket b holds items[start[b] .. start[b+1]) */
-    uint32_t *items;     /* ids by bucket */
+    uint32_t *start;     /* mask + 2 entries: bucket b holds slots start[b] .. start[b+1] */
+    uint32_t *items;     /* the id in each slot */
+    uint64_t *key;       /* the cell of each slot (cell_key) */
+    float *slot_pos;     /* dims floats per slot */
     int32_t *coordinate; /* the cell of each id, dims entries; INT32_MIN for non-finite */
 } host_grid;
 
@@ -142,6 +148,14 @@ static int32_t cell_coordinate(float x, double cell) {
     double c = floor((double)x / cell);
     if (!(c > -1e9)) return INT32_MIN + 1; /* -inf or far below */
     return c > 1e9 ? 1000000000 : (int32_t)c;
+}
+
+/* A cell's coordinates in one integer, 21 bits each: cells that share a key
+ * but lie 2^21 cells apart are told apart by the distance test. */
+static uint64_t cell_key(const int32_t *c, uint32_t dims) {
+    uint64_t z = dims == 3 ? (uint32_t)c[2] & 0x1FFFFFu : 0u;
+    return ((uint64_t)((uint32_t)c[0] & 0x1FFFFFu) << 42) |
+           ((uint64_t)((uint32_t)c[1] & 0x1FFFFFu) << 21) | z;
 }
 
 static uint32_t bucket_of(const int32_t *c, uint32_t dims, uint32_t mask) {
@@ -153,20 +167,26 @@ static uint32_t bucket_of(const int32_t *c, uint32_t dims, uint32_t mask) {
 static void host_grid_free(host_grid *g) {
     free(g->start);
     free(g->items);
+    free(g->key);
+    free(g->slot_pos);
     free(g->coordinate);
 }
 
 static int host_grid_build(host_grid *g, const float *pos, uint32_t n, uint32_t dims,
                            double radius) {
+    /* Four buckets a particle: few cells share one. */
     uint32_t table = 1;
-    while (table < 2 * n)
+    while (table < 4 * n)
         table <<= 1;
     g->cell = 2.0 * radius * (1.0 + 1e-5);
     g->mask = table - 1;
     g->start = calloc((size_t)table + 1, sizeof *g->start);
     g->items = malloc((size_t)n * sizeof *g->items);
+    g->key = malloc((size_t)n * sizeof *g->key);
+    g->slot_pos = malloc((size_t)n * dims * sizeof *g->slot_pos);
     g->coordinate = malloc((size_t)n * dims * sizeof *g->coordinate);
-    if (!g->start || !g->items || !g->coordinate) return NGRID_ERR_OUT_OF_MEMORY;
+    if (!g->start || !g->items || !g->key || !g->slot_pos || !g->coordinate)
+        return NGRID_ERR_OUT_OF_MEMORY;
     for (uint32_t i = 0; i < n; i++) {
         int32_t *c = g->coordinate + (size_t)i * dims;
         int finite = 1;
@@ -183,17 +203,21 @@ static int host_grid_build(host_grid *g, const float *pos, uint32_t n, uint32_t 
     uint32_t *fill = malloc((size_t)table * sizeof *fill);
     if (!fill) return NGRID_ERR_OUT_OF_MEMORY;
     memcpy(fill, g->start, (size_t)table * sizeof *fill);
-    for (uint32_t i = 0; i < n; i++)
-        g->items[fill[bucket_of(g->coordinate + (size_t)i * dims, dims, g->mask)]++] = i;
+    for (uint32_t i = 0; i < n; i++) {
+        const int32_t *c = g->coordinate + (size_t)i * dims;
+        uint32_t slot = fill[bucket_of(c, dims, g->mask)]++;
+        g->items[slot] = i;
+        g->key[slot] = c[0] == INT32_MIN ? UINT64_MAX : cell_key(c, dims);
+        memcpy(g->slot_pos + (size_t)slot * dims, pos + (size_t)i * dims, dims * sizeof(float));
+    }
     free(fill);
     return NGRID_OK;
 }
 
-static int touching(const float *pos, uint32_t dims, uint32_t i, uint32_t j, double reach,
-                    int boxes) {
+static int touching(const float *p, const float *q, uint32_t dims, double reach, int boxes) {
     double d2 = 0.0;
     for (uint32_t a = 0; a < dims; a++) {
-        double d = (double)pos[(size_t)j * dims + a] - (double)pos[(size_t)i * dims + a];
+        double d = (double)q[a] - (double)p[a];
         if (boxes && !(fabs(d) < reach)) return 0;
         d2 += d * d;
     }
@@ -233,6 +257,8 @@ static int contact_add(contact_list *l, uint32_t i, uint32_t j) {
     return NGRID_OK;
 }
 
+/* Exact contacts of the sampled particles, both directions, grouped by the
+ * sampled id. */
 static int sample_contacts(const ngrid_sim *sim, const float *pos, const host_grid *g,
                            const uint32_t *sample, uint32_t samples, contact_list *out) {
     uint32_t dims = sim->dims;
@@ -242,21 +268,20 @@ static int sample_contacts(const ngrid_sim *sim, const float *pos, const host_gr
     for (uint32_t s = 0; s < samples; s++) {
         uint32_t i = sample[s];
         const int32_t *own = g->coordinate + (size_t)i * dims;
+        const float *p = pos + (size_t)i * dims;
         if (own[0] == INT32_MIN) continue;
         for (int dz = -zr; dz <= zr; dz++)
             for (int dy = -1; dy <= 1; dy++)
                 for (int dx = -1; dx <= 1; dx++) {
                     int32_t c[3] = {own[0] + dx, own[1] + dy, dims == 3 ? own[2] + dz : 0};
                     uint32_t b = bucket_of(c, dims, g->mask);
+                    uint64_t want = cell_key(c, dims);
                     for (uint32_t k = g->start[b]; k < g->start[b + 1]; k++) {
-                        uint32_t j = g->items[k];
-                        const int32_t *cj = g->coordinate + (size_t)j * dims;
                         /* Another cell hashed to this bucket is not a neighbour here. */
-                        if (j == i || cj[0] != c[0] || cj[1] != c[1] ||
-                            (dims == 3 && cj[2] != c[2]))
+                        if (g->key[k] != want || g->items[k] == i) continue;
+                        if (!touching(p, g->slot_pos + (size_t)k * dims, dims, reach, boxes))
                             continue;
-                        if (!touching(pos, dims, i, j, reach, boxes)) continue;
-                        int status = contact_add(out, i, j);
+                        int status = contact_add(out, i, g->items[k]);
                         if (status != NGRID_OK) return status;
                     }
                 }
@@ -309,9 +334,8 @@ static int shape_drifted(const uint32_t want[3], const uint32_t have[3]) {
 /* ---- the check ---- */
 
 typedef struct check_scratch {
-    float *records;    /* cells float4 positions, w: the id's bits */
-    float *pos, *vel;  /* by id, dims each */
-    uint32_t *cell_of; /* lattice cell by id, as the device holds it */
+    float *records;   /* cells float4 positions, w: the id's bits */
+    float *pos, *vel; /* by id, dims each */
     uint32_t *fresh_cell_of, *fresh_id_of_cell;
     uint32_t *sample;
     host_grid grid;
@@ -322,7 +346,6 @@ static void scratch_free(check_scratch *s) {
     free(s->records);
     free(s->pos);
     free(s->vel);
-    free(s->cell_of);
     free(s->fresh_cell_of);
     free(s->fresh_id_of_cell);
     free(s->sample);
@@ -341,23 +364,17 @@ static void scatter_by_id(const float *records, const float *values, uint32_t ce
     }
 }
 
-/* Reads the records back: positions by id and each id's cell. */
+/* Reads the records back: positions by id. */
 static int read_records(ngrid_sim *sim, check_scratch *s) {
     ngrid_context *ctx = sim->ctx;
     uint32_t n = sim->particle_count, dims = sim->dims, cells = sim->cells;
     s->records = malloc((size_t)cells * 4 * sizeof(float));
     s->pos = malloc((size_t)n * dims * sizeof(float));
-    s->cell_of = malloc((size_t)n * sizeof(uint32_t));
-    NGRIDI_FAIL_IF(ctx, !s->records || !s->pos || !s->cell_of, NGRID_ERR_OUT_OF_MEMORY,
+    NGRIDI_FAIL_IF(ctx, !s->records || !s->pos, NGRID_ERR_OUT_OF_MEMORY,
                    "recall check: out of host memory");
     NGRIDI_CL(ctx,
               clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0,
                                   (size_t)cells * 4 * sizeof(float), s->records, 0, NULL, NULL));
-    for (uint32_t c = 0; c < cells; c++) {
-        uint32_t id;
-        memcpy(&id, &s->records[(size_t)c * 4 + 3], sizeof id);
-        if (id < n) s->cell_of[id] = c;
-    }
     scatter_by_id(s->records, s->records, cells, n, dims, s->pos);
     return NGRID_OK;
 }
@@ -380,12 +397,49 @@ static int read_velocities(ngrid_sim *sim, check_scratch *s) {
     return NGRID_OK;
 }
 
+/* Host-side failures carry no message of their own. */
+static int host_status(ngrid_sim *sim, int status) {
+    if (status == NGRID_ERR_OUT_OF_MEMORY)
+        return ngridi_fail(sim->ctx, status, "recall check: out of host memory");
+    return status;
+}
+
+/* Hands the contacts beyond the window of radius (the exact check's found
+ * triples, sorted by id, both directions of every pair) to the exact
+ * completion. */
+static int hand_to_completion(ngrid_sim *sim, const uint32_t *found, uint32_t count,
+                              uint32_t radius) {
+    uint32_t *owners = malloc(((size_t)count + 1) * sizeof *owners);
+    uint32_t *start = malloc(((size_t)count + 2) * sizeof *start);
+    uint32_t *partners = malloc(((size_t)count + 1) * sizeof *partners);
+    int status = NGRID_OK;
+    if (!owners || !start || !partners) {
+        status = host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
+    } else {
+        uint32_t owner_count = 0, listed = 0;
+        for (uint32_t k = 0; k < count; k++) {
+            const uint32_t *t = found + 3 * (size_t)k;
+            if (t[2] <= radius) continue;
+            if (owner_count == 0 || owners[owner_count - 1] != t[0]) {
+                owners[owner_count] = t[0];
+                start[owner_count++] = listed;
+            }
+            partners[listed++] = t[1];
+        }
+        start[owner_count] = listed;
+        status = ngridi_completion_set(sim, owners, start, owner_count, partners);
+    }
+    free(owners);
+    free(start);
+    free(partners);
+    return status;
+}
+
 /* What the check decided. */
 typedef struct check_choice {
     int radius;      /* the window from now on */
     int fallback;    /* the uniform grid from now on */
     int replace;     /* upload the fresh placement */
-    int by_cost;     /* the fallback is for cost, not for recall */
     int calm;        /* the next check's ngridi_check.calm */
     double estimate; /* recall of what runs now */
 } check_choice;
@@ -395,7 +449,7 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
     const ngridi_check *c = &sim->check;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-    check_choice out = {radius, 0, 0, 0, 0, 1.0};
+    check_choice out = {radius, 0, 0, 0, 1.0};
     if (target <= 0.0) {
         /* A fixed window: the fresh placement only where it sees more. */
         out.replace = fresh && (!valid || recall_at(fresh, radius) >= recall_at(current, radius));
@@ -416,7 +470,7 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
         return out;
     }
     if (sim->iparam[NGRID_PARAM_LEAST_COST - 100] && uniform_grid_cheaper(sim, need)) {
-        out.fallback = out.by_cost = 1;
+        out.fallback = 1;
         out.replace = 0;
         return out;
     }
@@ -429,11 +483,82 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
     return out;
 }
 
-/* Host-side failures carry no message of their own. */
-static int host_status(ngrid_sim *sim, int status) {
-    if (status == NGRID_ERR_OUT_OF_MEMORY)
-        return ngridi_fail(sim->ctx, status, "recall check: out of host memory");
-    return status;
+/* Steps to the next check. A window that holds its radius and the aim
+ * with room to spare is checked less and less often, up to
+ * NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the more the larger
+ * the run); any change starts over at NGRIDI_CHECK_EVERY. On the uniform
+ * grid, once its first interval is timed, the check only asks whether a
+ * window would do again: every NGRIDI_FALLBACK_CHECK_EVERY. */
+static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
+                              int radius_before) {
+    const ngridi_check *c = &sim->check;
+    if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
+    double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
+    double room = target + 0.75 * (1.0 - target);
+    int steady =
+        !was_fallback && !pick->replace && pick->radius == radius_before && pick->estimate >= room;
+    if (!steady || c->interval < NGRIDI_CHECK_EVERY) return NGRIDI_CHECK_EVERY;
+    return c->interval * 2 < NGRIDI_CHECK_EVERY_MAX ? c->interval * 2 : NGRIDI_CHECK_EVERY_MAX;
+}
+
+/* The host's exact contacts of a sample of particles, for a lattice the
+ * device does not hold (a fresh placement, or none on the uniform grid). */
+static int sample_on_host(ngrid_sim *sim, check_scratch *s) {
+    uint32_t n = sim->particle_count;
+    uint32_t samples = n < NGRIDI_CHECK_SAMPLES ? n : NGRIDI_CHECK_SAMPLES;
+    s->sample = malloc((size_t)samples * sizeof *s->sample);
+    if (!s->sample) return NGRID_ERR_OUT_OF_MEMORY;
+    int status = host_grid_build(&s->grid, s->pos, n, sim->dims,
+                                 sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
+    if (status != NGRID_OK) return status;
+    for (uint32_t k = 0; k < samples; k++)
+        s->sample[k] = samples == n ? k : (uint32_t)(ngridi_splitmix64(&sim->check.rng) % n);
+    return sample_contacts(sim, s->pos, &s->grid, s->sample, samples, &s->contacts);
+}
+
+/* The check's host side, on the positions read back: the wanted shape;
+ * the current lattice's histogram from a sample where the device did not
+ * give it (sample_current); and, where it may pay (the first lattice, the
+ * shape drifted, or recall below the target), a fresh placement in the
+ * wanted shape and its histogram (*fresh_hist = fresh), from a sample. */
+static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
+                     double current[DISTANCE_BINS], uint32_t shape[3], double fresh[DISTANCE_BINS],
+                     const double **fresh_hist) {
+    uint32_t n = sim->particle_count;
+    int valid = sim->lattice_valid && !sim->check.fallback;
+    ngridi_ng_wanted_shape(sim, s->pos, shape);
+    if (sample_current) {
+        int status = sample_on_host(sim, s);
+        uint32_t *cell_of = malloc((size_t)n * sizeof *cell_of);
+        if (status == NGRID_OK && !cell_of) status = NGRID_ERR_OUT_OF_MEMORY;
+        for (uint32_t cell = 0; status == NGRID_OK && cell < sim->cells; cell++) {
+            uint32_t id;
+            memcpy(&id, &s->records[(size_t)cell * 4 + 3], sizeof id);
+            if (id < n) cell_of[id] = cell;
+        }
+        if (status == NGRID_OK) distance_histogram(&s->contacts, cell_of, sim->lattice, current);
+        free(cell_of);
+        if (status != NGRID_OK) return status;
+    }
+    double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
+    int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    if (valid && !shape_drifted(shape, sim->lattice) &&
+        !(target > 0.0 && recall_at(current, radius) < target))
+        return NGRID_OK;
+    uint64_t cells = (uint64_t)shape[0] * shape[1] * shape[2];
+    s->fresh_id_of_cell = malloc((size_t)cells * sizeof(uint32_t));
+    s->fresh_cell_of = malloc((size_t)n * sizeof(uint32_t));
+    if (!s->fresh_id_of_cell || !s->fresh_cell_of) return NGRID_ERR_OUT_OF_MEMORY;
+    int status = s->sample ? NGRID_OK : sample_on_host(sim, s);
+    if (status == NGRID_OK)
+        status = ngridi_lattice_place(s->pos, n, sim->dims, shape, s->fresh_id_of_cell);
+    if (status != NGRID_OK) return status;
+    for (uint64_t cell = 0; cell < cells; cell++)
+        if (s->fresh_id_of_cell[cell] != UINT32_MAX)
+            s->fresh_cell_of[s->fresh_id_of_cell[cell]] = (uint32_t)cell;
+    distance_histogram(&s->contacts, s->fresh_cell_of, shape, fresh);
+    *fresh_hist = fresh;
+    return NGRID_OK;
 }
 
 int ngridi_check_run(ngrid_sim *sim) {
@@ -441,60 +566,41 @@ int ngridi_check_run(ngrid_sim *sim) {
     /* The steps queued before are theirs, not the check's, to time. */
     NGRIDI_CL(sim->ctx, clFinish(sim->ctx->queue));
     double start = now_ms();
-    uint32_t n = sim->particle_count, dims = sim->dims;
     check_scratch s;
     memset(&s, 0, sizeof s);
-    int valid = sim->lattice_valid && !c->fallback;
+    int valid = sim->lattice_valid && !c->fallback, was_fallback = c->fallback;
+    int radius_before = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int status = harvest_timing(sim);
     if (status == NGRID_OK) status = read_records(sim, &s);
-    uint32_t samples = n < NGRIDI_CHECK_SAMPLES ? n : NGRIDI_CHECK_SAMPLES;
-    if (status == NGRID_OK) {
-        s.sample = malloc((size_t)samples * sizeof *s.sample);
-        status = s.sample ? host_grid_build(&s.grid, s.pos, n, dims,
-                                            sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200])
-                          : NGRID_ERR_OUT_OF_MEMORY;
-    }
-    if (status == NGRID_OK) {
-        for (uint32_t k = 0; k < samples; k++)
-            s.sample[k] = samples == n ? k : (uint32_t)(ngridi_splitmix64(&c->rng) % n);
-        status = sample_contacts(sim, s.pos, &s.grid, s.sample, samples, &s.contacts);
-    }
+    /* With a recall target, the lattice in use is checked whole, on the
+     * device, and the contacts beyond the window go to the exact completion;
+     * without one (the check only re-shapes) a host sample does. */
     double current[DISTANCE_BINS] = {0}, fresh[DISTANCE_BINS] = {0};
+    uint32_t *found = NULL, found_count = 0;
+    int on_device = valid && target > 0.0;
+    if (status == NGRID_OK && on_device)
+        status =
+            ngridi_exact_contacts(sim, (uint32_t)radius_before + 1, current, &found, &found_count);
     const double *fresh_hist = NULL;
     uint32_t shape[3];
-    if (status == NGRID_OK) {
-        if (valid) distance_histogram(&s.contacts, s.cell_of, sim->lattice, current);
-        ngridi_ng_wanted_shape(sim, s.pos, shape);
-        double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
-        int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-        /* A fresh placement costs a host sort: tried only where it may pay. */
-        int try_fresh = !valid || shape_drifted(shape, sim->lattice) ||
-                        (target > 0.0 && recall_at(current, radius) < target);
-        if (try_fresh) {
-            s.fresh_id_of_cell = malloc((size_t)shape[0] * shape[1] * shape[2] * sizeof(uint32_t));
-            s.fresh_cell_of = malloc((size_t)n * sizeof(uint32_t));
-            status = s.fresh_id_of_cell && s.fresh_cell_of
-                         ? ngridi_lattice_place(s.pos, n, dims, shape, s.fresh_id_of_cell)
-                         : NGRID_ERR_OUT_OF_MEMORY;
-            if (status == NGRID_OK) {
-                for (uint32_t cell = 0; cell < shape[0] * shape[1] * shape[2]; cell++)
-                    if (s.fresh_id_of_cell[cell] != UINT32_MAX)
-                        s.fresh_cell_of[s.fresh_id_of_cell[cell]] = cell;
-                distance_histogram(&s.contacts, s.fresh_cell_of, shape, fresh);
-                fresh_hist = fresh;
-            }
-        }
-    }
-    status = host_status(sim, status);
+    if (status == NGRID_OK)
+        status = host_status(
+            sim, host_part(sim, &s, valid && !on_device, current, shape, fresh, &fresh_hist));
     if (status == NGRID_OK) {
         check_choice pick = choose(sim, valid, current, fresh_hist);
         if (pick.replace) status = read_velocities(sim, &s);
         if (status == NGRID_OK && pick.replace)
             status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
         if (status == NGRID_OK) status = ngridi_sim_set_radius(sim, pick.radius);
+        /* With a recall target, what the window misses is completed, until
+         * the next check looks again (a fresh lattice is looked at then). */
+        ngridi_completion_clear(sim);
+        if (status == NGRID_OK && target > 0.0 && !pick.fallback && !pick.replace && found)
+            status = hand_to_completion(sim, found, found_count, (uint32_t)pick.radius);
         if (status == NGRID_OK) {
+            c->interval = next_interval(sim, &pick, was_fallback, radius_before);
             c->fallback = pick.fallback;
-            c->by_cost = pick.by_cost;
             c->calm = pick.calm;
             c->estimate = pick.estimate;
             const double *kept = pick.replace ? fresh : (valid ? current : NULL);
@@ -502,8 +608,9 @@ int ngridi_check_run(ngrid_sim *sim) {
                 c->last_recall[r] = kept && !pick.fallback ? recall_at(kept, r) : -1.0;
         }
     }
+    free(found);
     scratch_free(&s);
-    c->next_step = sim->steps_done + NGRIDI_CHECK_EVERY;
+    c->next_step = sim->steps_done + c->interval;
     c->ms = now_ms() - start;
     return status;
 }

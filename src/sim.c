@@ -188,6 +188,7 @@ void ngrid_sim_destroy(ngrid_sim *sim) {
     if (sim->ctx->queue) clFinish(sim->ctx->queue);
     release_events(sim);
     ngridi_check_release(sim);
+    ngridi_completion_release(sim);
     release_buffers(sim);
     ngridi_hash_release(sim);
     ngridi_probe_release(sim);
