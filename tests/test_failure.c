@@ -90,8 +90,9 @@ static void snapshot_take(ngrid_context *ctx, ngrid_sim *sim, snapshot *s) {
     NGT_OK(ctx, ngrid_sim_read_state(sim, s->pos, s->vel, s->n));
     NGT_OK(ctx, ngridi_sim_read_lattice(sim, s->pos4, s->vel4, s->cells));
     NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, s->counts, s->n));
-    for (int i = 0; i < NGRIDI_IPARAMS; i++)
-        NGT_OK(ctx, ngrid_sim_get_param_i(sim, 100 + i, &s->iparam[i]));
+    for (int i = 0; i < NGRIDI_IPARAMS; i++) /* the unassigned values stay 0 */
+        if (ngridi_param_kind(100 + i) == 1)
+            NGT_OK(ctx, ngrid_sim_get_param_i(sim, 100 + i, &s->iparam[i]));
     for (int i = 0; i < NGRIDI_FPARAMS; i++)
         NGT_OK(ctx, ngrid_sim_get_param_f(sim, 200 + i, &s->fparam[i]));
 }
@@ -494,6 +495,7 @@ static void test_rejections_keep_state(void **state) {
             {NGRID_PARAM_TIMINGS, -1},
             {NGRID_PARAM_TIME_STEP, 1}, /* a float parameter */
             {99, 1},
+            {110, 1}, /* unassigned, between two that are */
             {100 + NGRIDI_IPARAMS, 1},
         };
         for (size_t i = 0; i < sizeof bad_i / sizeof bad_i[0]; i++) {

@@ -263,9 +263,95 @@ static void test_fallback_and_fixed_radius(void **state) {
     ngrid_sim_destroy(sim);
 }
 
-/* LEAST_COST times the uniform grid as soon as the window is timed (the
- * check after the first), so it has run it by step 20, and the target still
- * holds; LEAST_COST 0 runs the window only and repeats bit for bit. */
+/* The recall check's exact contacts on the device (the uniform grid over a
+ * copy, beside the lattice): the count by lattice distance and the list of
+ * those at the edge or beyond equal a brute force over the lattice read
+ * back, pair by pair; and the lattice is left as it was. */
+static void test_exact_check_equals_brute(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 3000, edge = 3;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 1));
+    float *pos = ngt_alloc(sizeof(float) * n * 3);
+    ngt_random_state(17, n, 3, -0.3f, 0.3f, 0.0f, pos, NULL); /* ~2 contacts each */
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
+    ngt_lattice l = ngt_read_lattice(ctx, sim);
+    double hist[NGRIDI_CHECK_BINS];
+    uint32_t *found = NULL, count = 0;
+    NGT_OK(ctx, ngridi_exact_contacts(sim, edge, hist, &found, &count));
+    assert_true(count != UINT32_MAX && found != NULL); /* within the list's capacity */
+    ngt_lattice after = ngt_read_lattice(ctx, sim);
+    assert_memory_equal(after.pos4, l.pos4, sizeof(float) * 4 * l.cells);
+    ngt_free_lattice(&after);
+    uint32_t *cell_of = ngt_alloc(sizeof(uint32_t) * n);
+    for (uint32_t c = 0; c < l.cells; c++)
+        if (ngt_cell_id(&l, c) < n) cell_of[ngt_cell_id(&l, c)] = c;
+    double want[NGRIDI_CHECK_BINS] = {0};
+    uint32_t listed = 0, lx = l.shape[0], ly = l.shape[1];
+    float two_r = 2.0f / 64.0f;
+    for (uint32_t i = 0; i < n; i++)
+        for (uint32_t j = 0; j < n; j++) {
+            uint32_t a = cell_of[i], b = cell_of[j];
+            if (i == j || !ngt_contact(&l.pos4[(size_t)a * 4], &l.pos4[(size_t)b * 4], 3, two_r))
+                continue;
+            int dx = abs((int)(a % lx) - (int)(b % lx));
+            int dy = abs((int)(a / lx % ly) - (int)(b / lx % ly));
+            int dz = abs((int)(a / (lx * ly)) - (int)(b / (lx * ly)));
+            uint32_t d = (uint32_t)(dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz));
+            want[d < NGRIDI_CHECK_BINS - 1 ? d : NGRIDI_CHECK_BINS - 1] += 1.0;
+            if (d < edge) continue;
+            /* Sorted by (id, other): i, j in loop order. */
+            assert_true(listed < count);
+            assert_int_equal(found[3 * listed], i);
+            assert_int_equal(found[3 * listed + 1], j);
+            assert_int_equal(found[3 * listed + 2], d);
+            listed++;
+        }
+    assert_int_equal(listed, count);
+    assert_true(count > 100 && want[1] > 100.0); /* both sides of the edge were tested */
+    for (int b = 0; b < NGRIDI_CHECK_BINS; b++)
+        assert_true(hist[b] == want[b]);
+    free(found);
+    free(cell_of);
+    free(pos);
+    ngt_free_lattice(&l);
+    ngrid_sim_destroy(sim);
+}
+
+/* With a recall target the window's misses are completed: after a check,
+ * the step's contacts per particle (window + completion) equal a brute
+ * force over the positions the step searched, though the window alone
+ * misses some (the completion had contacts to add). */
+static void test_completion_finds_every_contact(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 4096;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+    NGT_OK(ctx, ngrid_sim_step(sim, 400));
+    float *pos = ngt_alloc(sizeof(float) * n * 3), *vel = ngt_alloc(sizeof(float) * n * 3);
+    uint32_t *counts = ngt_alloc(sizeof(uint32_t) * n), *exact = ngt_alloc(sizeof(uint32_t) * n);
+    NGT_OK(ctx, ngrid_sim_read_state(sim, pos, vel, n));
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n)); /* checks at once */
+    assert_int_equal(sim->check.fallback, 0);
+    assert_true(sim->completion.owner_count > 0);
+    NGT_OK(ctx, ngrid_sim_step(sim, 1));
+    NGT_OK(ctx, ngrid_sim_read_contact_counts(sim, counts, n));
+    ngt_brute_counts(pos, n, 3, 1.0f / 64.0f, exact);
+    for (uint32_t i = 0; i < n; i++)
+        assert_int_equal(counts[i], exact[i]);
+    free(pos);
+    free(vel);
+    free(counts);
+    free(exact);
+    ngrid_sim_destroy(sim);
+}
+
+/* LEAST_COST times the uniform grid as soon as the window is timed (at the
+ * check after the first, by step 40 however steady the window), and the
+ * target still holds; LEAST_COST 0 runs the window only and repeats bit for
+ * bit. */
 static void test_least_cost(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
@@ -276,7 +362,7 @@ static void test_least_cost(void **state) {
     NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_LEAST_COST, &least));
     assert_int_equal(least, 1); /* the default */
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
-    NGT_OK(ctx, ngrid_sim_step(sim, 20));
+    NGT_OK(ctx, ngrid_sim_step(sim, 40));
     assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) >= 10.0);
     for (int s = 0; s < 10; s++) {
         NGT_OK(ctx, ngrid_sim_step(sim, 20));
@@ -284,6 +370,8 @@ static void test_least_cost(void **state) {
     }
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
     for (int run = 0; run < 2; run++) {
+        /* The radius the last run left is where the next starts from. */
+        NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 2));
         NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
         NGT_OK(ctx, ngrid_sim_step(sim, 200));
         assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
@@ -326,6 +414,8 @@ int main(void) {
         cmocka_unit_test(test_gather_odd_shapes_equals_brute),
         cmocka_unit_test(test_collapse_holds_recall_target),
         cmocka_unit_test(test_fallback_and_fixed_radius),
+        cmocka_unit_test(test_exact_check_equals_brute),
+        cmocka_unit_test(test_completion_finds_every_contact),
         cmocka_unit_test(test_least_cost),
         cmocka_unit_test(test_switch_to_cubic),
     };
