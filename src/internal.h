@@ -165,6 +165,8 @@ typedef struct ngridi_check {
     int fallback;            /* the uniform grid runs until a window reaches the target */
     int calm;                /* checks in a row that allowed a smaller radius */
     uint32_t interval;       /* steps from this check to the next */
+    float *last_pos;         /* positions by id at the last check, for the motion since */
+    int last_pos_set;        /* last_pos holds this state's positions */
     double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
     /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of
      * one step's organize and gather, timed on the step before a check. */
@@ -311,8 +313,12 @@ void ngridi_check_reset(ngrid_sim *sim);
 /* Reads the lattice back, estimates the recall of every radius on a sample
  * and applies the controller's choice (radius, re-placement, fallback). */
 int ngridi_check_run(ngrid_sim *sim);
-/* Releases the events the check timed. */
+/* Releases the events the check timed; destroy also frees what it keeps. */
 void ngridi_check_release(ngrid_sim *sim);
+void ngridi_check_destroy(ngrid_sim *sim);
+/* The k-th smallest of v[0..count) by selection (v is reordered): linear on
+ * average, where a sort would be n log n, for a percentile. */
+float ngridi_select_kth(float *v, uint32_t count, uint32_t k);
 /* Device ms from the start of first to the end of last (0 without first). */
 int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms);
 /* The method the step's search runs: the uniform grid while the neighborhood

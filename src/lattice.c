@@ -32,9 +32,7 @@ uint32_t ngridi_lattice_capacity(uint32_t n, uint32_t dims) {
     return (uint32_t)(cubic_cells > spare ? cubic_cells : spare);
 }
 
-/* The k-th smallest of v[0..count) (Hoare's selection; v is reordered):
- * linear on average where a sort would be n log n, for two percentiles. */
-static float select_kth(float *v, uint32_t count, uint32_t k) {
+float ngridi_select_kth(float *v, uint32_t count, uint32_t k) {
     uint32_t lo = 0, hi = count - 1;
     while (lo < hi) {
         float pivot = v[lo + (hi - lo) / 2];
@@ -85,8 +83,8 @@ void ngridi_lattice_shape_auto(const float *pos, uint32_t n, uint32_t dims, doub
                 uint32_t id = samples == n ? i : (uint32_t)(ngridi_splitmix64(&rng) % n);
                 axis_values[i] = pos[(size_t)id * dims + a];
             }
-            lo = select_kth(axis_values, samples, (uint32_t)(0.005 * (samples - 1)));
-            hi = select_kth(axis_values, samples, (uint32_t)(0.995 * (samples - 1) + 0.5));
+            lo = ngridi_select_kth(axis_values, samples, (uint32_t)(0.005 * (samples - 1)));
+            hi = ngridi_select_kth(axis_values, samples, (uint32_t)(0.995 * (samples - 1) + 0.5));
         }
         extent[a] = hi - lo + 2.0 * radius;
     }

@@ -53,6 +53,7 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->fallback_steps = 0;
     c->calm = 0;
     c->interval = NGRIDI_CHECK_EVERY;
+    c->last_pos_set = 0;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
         c->last_recall[r] = c->ms_ng[r] = -1.0;
     c->ms_ug = -1.0;
@@ -66,6 +67,47 @@ void ngridi_check_release(ngrid_sim *sim) {
     if (c->timed_first) clReleaseEvent(c->timed_first);
     if (c->timed_last) clReleaseEvent(c->timed_last);
     c->timed_first = c->timed_last = NULL;
+}
+
+void ngridi_check_destroy(ngrid_sim *sim) {
+    ngridi_check_release(sim);
+    free(sim->check.last_pos);
+    sim->check.last_pos = NULL;
+    sim->check.last_pos_set = 0;
+}
+
+/* Particles whose motion since the last check is looked at. */
+#define MOTION_SAMPLE 8192
+
+/* How far the particles moved since the last check, in R: the 99th
+ * percentile over a sample (a few sprayed ones do not count), or -1 when
+ * there is no last check of this state; then keeps pos as the last. */
+static double motion_since_last(ngrid_sim *sim, const float *pos) {
+    ngridi_check *c = &sim->check;
+    uint32_t n = sim->particle_count, dims = sim->dims;
+    size_t floats = (size_t)n * dims;
+    if (!c->last_pos) c->last_pos = malloc(floats * sizeof *c->last_pos);
+    if (!c->last_pos) return -1.0; /* not steady: checked every NGRIDI_CHECK_EVERY */
+    double moved = -1.0;
+    uint32_t samples = n < MOTION_SAMPLE ? n : MOTION_SAMPLE;
+    float *step = c->last_pos_set ? malloc(samples * sizeof *step) : NULL;
+    if (step) {
+        for (uint32_t k = 0; k < samples; k++) {
+            size_t i = (size_t)(samples == n ? k : (uint64_t)k * n / samples);
+            double d2 = 0.0;
+            for (uint32_t a = 0; a < dims; a++) {
+                double d = (double)pos[i * dims + a] - (double)c->last_pos[i * dims + a];
+                d2 += d * d;
+            }
+            step[k] = (float)sqrt(d2);
+        }
+        double radius = sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+        moved = ngridi_select_kth(step, samples, (uint32_t)(0.99 * (samples - 1))) / radius;
+        free(step);
+    }
+    memcpy(c->last_pos, pos, floats * sizeof *pos);
+    c->last_pos_set = 1;
+    return moved;
 }
 
 static double blend(double old, double ms) { return old < 0.0 ? ms : 0.5 * (old + ms); }
@@ -484,19 +526,20 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
 }
 
 /* Steps to the next check. A window that holds its radius and the aim
- * with room to spare is checked less and less often, up to
+ * with room to spare, in a scene that has moved less than R since the last
+ * check (moved: in R, < 0 unknown), is checked less and less often, up to
  * NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the more the larger
  * the run); any change starts over at NGRIDI_CHECK_EVERY. On the uniform
  * grid, once its first interval is timed, the check only asks whether a
  * window would do again: every NGRIDI_FALLBACK_CHECK_EVERY. */
 static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
-                              int radius_before) {
+                              int radius_before, double moved) {
     const ngridi_check *c = &sim->check;
     if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     double room = target + 0.75 * (1.0 - target);
-    int steady =
-        !was_fallback && !pick->replace && pick->radius == radius_before && pick->estimate >= room;
+    int steady = !was_fallback && !pick->replace && pick->radius == radius_before &&
+                 pick->estimate >= room && moved >= 0.0 && moved <= 1.0;
     if (!steady || c->interval < NGRIDI_CHECK_EVERY) return NGRIDI_CHECK_EVERY;
     return c->interval * 2 < NGRIDI_CHECK_EVERY_MAX ? c->interval * 2 : NGRIDI_CHECK_EVERY_MAX;
 }
@@ -573,6 +616,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int status = harvest_timing(sim);
     if (status == NGRID_OK) status = read_records(sim, &s);
+    double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
     /* With a recall target, the lattice in use is checked whole, on the
      * device, and the contacts beyond the window go to the exact completion;
      * without one (the check only re-shapes) a host sample does. */
@@ -599,7 +643,7 @@ int ngridi_check_run(ngrid_sim *sim) {
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && !pick.replace && found)
             status = hand_to_completion(sim, found, found_count, (uint32_t)pick.radius);
         if (status == NGRID_OK) {
-            c->interval = next_interval(sim, &pick, was_fallback, radius_before);
+            c->interval = next_interval(sim, &pick, was_fallback, radius_before, moved);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
             c->estimate = pick.estimate;

@@ -187,7 +187,7 @@ void ngrid_sim_destroy(ngrid_sim *sim) {
     if (!sim) return;
     if (sim->ctx->queue) clFinish(sim->ctx->queue);
     release_events(sim);
-    ngridi_check_release(sim);
+    ngridi_check_destroy(sim);
     ngridi_completion_release(sim);
     release_buffers(sim);
     ngridi_hash_release(sim);
