@@ -321,12 +321,13 @@ static void test_exact_check_equals_brute(void **state) {
 /* With a recall target the window's misses are completed: after a check,
  * the step's contacts per particle (window + completion) equal a brute
  * force over the positions the step searched, though the window alone
- * misses some (the completion had contacts to add). */
+ * misses some (the completion had contacts to add: a target of 0.9 leaves
+ * the window a few percent to miss). */
 static void test_completion_finds_every_contact(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
     ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.9));
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     NGT_OK(ctx, ngrid_sim_step(sim, 400));
