@@ -130,6 +130,23 @@ __kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_f
         cell_first[c] = i;
 }
 
+/* The 3x3 (x3) block of grid cells around p's, clipped to the grid: the
+ * inclusive bounds per axis (z 0..0 in 2D). */
+inline void cell_block(float4 p, ngrid_grid G, int *x0, int *x1, int *y0, int *y1, int *z0,
+                       int *z1) {
+    int4 c = grid_cell(p, G);
+    *x0 = max(c.x - 1, 0);
+    *x1 = min(c.x + 1, (int)G.size[0] - 1);
+    *y0 = max(c.y - 1, 0);
+    *y1 = min(c.y + 1, (int)G.size[1] - 1);
+#if NG_DIMS == 3
+    *z0 = max(c.z - 1, 0);
+    *z1 = min(c.z + 1, (int)G.size[2] - 1);
+#else
+    *z0 = *z1 = 0;
+#endif
+}
+
 /* Collide against every particle of the 3^d cells around (clamped at the
  * grid border). Also the deepest overlap per particle, for the metrics. */
 __kernel void ngrid_hash_collide(__global const float4 *pos, __global const float4 *vel,
@@ -146,14 +163,8 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
         return;
     }
     float4 v = vel[i];
-    int4 c = grid_cell(p, G);
-    int x0 = max(c.x - 1, 0), x1 = min(c.x + 1, (int)G.size[0] - 1);
-    int y0 = max(c.y - 1, 0), y1 = min(c.y + 1, (int)G.size[1] - 1);
-#if NG_DIMS == 3
-    int z0 = max(c.z - 1, 0), z1 = min(c.z + 1, (int)G.size[2] - 1);
-#else
-    int z0 = 0, z1 = 0;
-#endif
+    int x0, x1, y0, y1, z0, z1;
+    cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
     float collide_dist = 2.0f * P.radius;
     float4 sum = (float4)(0.0f);
     uint touching = 0;
@@ -204,14 +215,8 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
     uint hist[NG_CHECK_BINS];
     for (int b = 0; b < NG_CHECK_BINS; b++)
         hist[b] = 0u;
-    int4 c = grid_cell(p, G);
-    int x0 = max(c.x - 1, 0), x1 = min(c.x + 1, (int)G.size[0] - 1);
-    int y0 = max(c.y - 1, 0), y1 = min(c.y + 1, (int)G.size[1] - 1);
-#if NG_DIMS == 3
-    int z0 = max(c.z - 1, 0), z1 = min(c.z + 1, (int)G.size[2] - 1);
-#else
-    int z0 = 0, z1 = 0;
-#endif
+    int x0, x1, y0, y1, z0, z1;
+    cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
     float collide_dist = 2.0f * P.radius;
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
