@@ -313,8 +313,14 @@ void ngridi_check_reset(ngrid_sim *sim);
 /* Reads the lattice back, estimates the recall of every radius on a sample
  * and applies the controller's choice (radius, re-placement, fallback). */
 int ngridi_check_run(ngrid_sim *sim);
-/* Releases the events the check timed; destroy also frees what it keeps. */
+/* Releases the events the check timed (search_cost.c). */
 void ngridi_check_release(ngrid_sim *sim);
+/* Books the timed step's device ms under the search that ran in it. */
+int ngridi_cost_harvest(ngrid_sim *sim);
+/* Whether the uniform grid should run instead of the window of radius
+ * need (which meets the target): timed cheaper, or due to be timed. */
+int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, int need);
+/* Frees what the check keeps between checks, and its events. */
 void ngridi_check_destroy(ngrid_sim *sim);
 /* The k-th smallest of v[0..count) by selection (v is reordered): linear on
  * average, where a sort would be n log n, for a percentile. */

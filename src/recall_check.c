@@ -1,12 +1,14 @@
-/* The neighborhood grid's recall check: every NGRIDI_CHECK_EVERY steps the
- * lattice is read back and, for a random sample of particles, their exact
- * contacts are found on the host (a hashed grid of cells 2R wide) and each
+/* The neighborhood grid's recall check, every NGRIDI_CHECK_EVERY steps (up
+ * to NGRIDI_CHECK_EVERY_MAX while the scene is still): every exact contact
  * is binned by its lattice distance (the Chebyshev distance of the two
- * cells): the share within distance r is the recall a window of radius r
- * gives, for every r at once. From it the controller picks the radius that
- * meets NGRID_PARAM_RECALL_TARGET, re-shapes and re-places the lattice when
- * a fresh placement would do better, and runs the exact uniform grid where
- * no window up to NGRIDI_MAX_RADIUS can, or (NGRID_PARAM_LEAST_COST) where
+ * particles' cells), on the device with a recall target (completion.c),
+ * else for a host sample on a hashed grid of cells 2R wide. The share
+ * within distance r is the recall a window of radius r gives, for every r
+ * at once. From it the controller picks the radius that meets
+ * NGRID_PARAM_RECALL_TARGET, re-shapes and re-places the lattice when a
+ * fresh placement would do better, hands the window's misses to the exact
+ * completion, and runs the exact uniform grid where no window up to
+ * NGRIDI_MAX_RADIUS can, or (NGRID_PARAM_LEAST_COST, search_cost.c) where
  * the uniform grid was timed cheaper than the window that would do. */
 #if !defined(_WIN32)
 #define _POSIX_C_SOURCE 199309L
@@ -26,14 +28,6 @@
 
 /* A shape is re-chosen when an axis drifts this far from the ideal one. */
 #define SHAPE_DRIFT 0.1
-
-/* Steps between timings of the search not in use, as costs change with the
- * scene: one check interval in EXPLORE_STEPS runs the dearer one. */
-#define EXPLORE_STEPS 300
-
-/* The search in use gives way only to one timed this much cheaper, so that
- * timing noise does not flip it at every check. */
-#define COST_MARGIN 0.9
 
 static double now_ms(void) {
 #if defined(_WIN32)
@@ -60,13 +54,6 @@ void ngridi_check_reset(ngrid_sim *sim) {
     ngridi_completion_clear(sim);
     c->ug_timed_at = c->ng_timed_at = sim->steps_done;
     c->rng = 0x6E67726964ull ^ sim->particle_count; /* the same run gives the same samples */
-}
-
-void ngridi_check_release(ngrid_sim *sim) {
-    ngridi_check *c = &sim->check;
-    if (c->timed_first) clReleaseEvent(c->timed_first);
-    if (c->timed_last) clReleaseEvent(c->timed_last);
-    c->timed_first = c->timed_last = NULL;
 }
 
 void ngridi_check_destroy(ngrid_sim *sim) {
@@ -108,53 +95,6 @@ static double motion_since_last(ngrid_sim *sim, const float *pos) {
     memcpy(c->last_pos, pos, floats * sizeof *pos);
     c->last_pos_set = 1;
     return moved;
-}
-
-static double blend(double old, double ms) { return old < 0.0 ? ms : 0.5 * (old + ms); }
-
-/* Books the timed step's search under what ran in it. */
-static int harvest_timing(ngrid_sim *sim) {
-    ngridi_check *c = &sim->check;
-    if (!c->timed_first) return NGRID_OK;
-    double ms = 0.0;
-    int status = ngridi_event_span_ms(sim->ctx, c->timed_first, c->timed_last, &ms);
-    ngridi_check_release(sim);
-    if (status != NGRID_OK) return status;
-    if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
-        c->ms_ug = blend(c->ms_ug, ms);
-        c->ug_timed_at = sim->steps_done;
-    } else if (c->timed_radius >= 1 && c->timed_radius <= NGRIDI_MAX_RADIUS) {
-        c->ms_ng[c->timed_radius] = blend(c->ms_ng[c->timed_radius], ms);
-        c->ng_timed_at = sim->steps_done;
-    }
-    return NGRID_OK;
-}
-
-/* The window's search ms at radius r: the nearest timed radius's, scaled by
- * window cells (the sort's share does not grow, so this errs dear); < 0 if
- * no radius was timed. */
-static double window_cost(const ngridi_check *c, uint32_t dims, int r) {
-    int near = -1;
-    for (int t = 1; t <= NGRIDI_MAX_RADIUS; t++)
-        if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
-    if (near < 0) return -1.0;
-    return c->ms_ng[near] * pow((2.0 * r + 1.0) / (2.0 * near + 1.0), (double)dims);
-}
-
-/* Whether the uniform grid should run instead of the window of radius
- * need, which meets the aim: when timed cheaper, and for one interval in
- * EXPLORE_STEPS, whichever is dearer, to keep both timings current. */
-static int uniform_grid_cheaper(const ngrid_sim *sim, int need) {
-    const ngridi_check *c = &sim->check;
-    double window = window_cost(c, sim->dims, need), grid = c->ms_ug;
-    if (window < 0.0) return 0; /* time the window first */
-    if (grid < 0.0) return 1;
-    int cheaper = c->fallback ? window >= COST_MARGIN * grid : grid < COST_MARGIN * window;
-    /* The window is re-timed only where its estimate leaves it a chance. */
-    uint64_t now = sim->steps_done;
-    if (cheaper && now - c->ng_timed_at >= EXPLORE_STEPS && window < grid / COST_MARGIN) return 0;
-    if (!cheaper && !c->fallback && now - c->ug_timed_at >= EXPLORE_STEPS) return 1;
-    return cheaper;
 }
 
 int ngridi_check_enabled(const ngrid_sim *sim) {
@@ -511,7 +451,7 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
         out.replace = 0;
         return out;
     }
-    if (sim->iparam[NGRID_PARAM_LEAST_COST - 100] && uniform_grid_cheaper(sim, need)) {
+    if (sim->iparam[NGRID_PARAM_LEAST_COST - 100] && ngridi_cost_prefers_uniform_grid(sim, need)) {
         out.fallback = 1;
         out.replace = 0;
         return out;
@@ -614,7 +554,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     int valid = sim->lattice_valid && !c->fallback, was_fallback = c->fallback;
     int radius_before = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
-    int status = harvest_timing(sim);
+    int status = ngridi_cost_harvest(sim);
     if (status == NGRID_OK) status = read_records(sim, &s);
     double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
     /* With a recall target, the lattice in use is checked whole, on the

@@ -1,0 +1,72 @@
+/* What each search costs on this device, for NGRID_PARAM_LEAST_COST: the
+ * step before each recall check has its organize and gather timed on the
+ * device (sim.c keeps the events), and the check books the time under the
+ * uniform grid or the window's radius; from those the check asks whether
+ * the uniform grid is the cheaper way to meet the recall target. */
+#include <math.h>
+#include <stdlib.h>
+
+#include "internal.h"
+
+/* Steps between timings of the search not in use, as costs change with the
+ * scene: one check interval in EXPLORE_STEPS runs the dearer one. */
+#define EXPLORE_STEPS 300
+
+/* The search in use gives way only to one timed this much cheaper, so that
+ * timing noise does not flip it at every check. */
+#define COST_MARGIN 0.9
+
+void ngridi_check_release(ngrid_sim *sim) {
+    ngridi_check *c = &sim->check;
+    if (c->timed_first) clReleaseEvent(c->timed_first);
+    if (c->timed_last) clReleaseEvent(c->timed_last);
+    c->timed_first = c->timed_last = NULL;
+}
+
+static double blend(double old, double ms) { return old < 0.0 ? ms : 0.5 * (old + ms); }
+
+/* Books the timed step's search under what ran in it. */
+int ngridi_cost_harvest(ngrid_sim *sim) {
+    ngridi_check *c = &sim->check;
+    if (!c->timed_first) return NGRID_OK;
+    double ms = 0.0;
+    int status = ngridi_event_span_ms(sim->ctx, c->timed_first, c->timed_last, &ms);
+    ngridi_check_release(sim);
+    if (status != NGRID_OK) return status;
+    if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
+        c->ms_ug = blend(c->ms_ug, ms);
+        c->ug_timed_at = sim->steps_done;
+    } else if (c->timed_radius >= 1 && c->timed_radius <= NGRIDI_MAX_RADIUS) {
+        c->ms_ng[c->timed_radius] = blend(c->ms_ng[c->timed_radius], ms);
+        c->ng_timed_at = sim->steps_done;
+    }
+    return NGRID_OK;
+}
+
+/* The window's search ms at radius r: the nearest timed radius's, scaled by
+ * window cells (the sort's share does not grow, so this errs dear); < 0 if
+ * no radius was timed. */
+static double window_cost(const ngridi_check *c, uint32_t dims, int r) {
+    int near = -1;
+    for (int t = 1; t <= NGRIDI_MAX_RADIUS; t++)
+        if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
+    if (near < 0) return -1.0;
+    return c->ms_ng[near] * pow((2.0 * r + 1.0) / (2.0 * near + 1.0), (double)dims);
+}
+
+/* Whether the uniform grid should run instead of the window of radius
+ * need, which meets the aim: when timed cheaper, and for one interval in
+ * EXPLORE_STEPS, whichever is dearer, to keep both timings current. */
+int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, int need) {
+    const ngridi_check *c = &sim->check;
+    double window = window_cost(c, sim->dims, need), grid = c->ms_ug;
+    if (window < 0.0) return 0; /* time the window first */
+    if (grid < 0.0) return 1;
+    int cheaper = c->fallback ? window >= COST_MARGIN * grid : grid < COST_MARGIN * window;
+    /* The window is re-timed only where its estimate leaves it a chance. */
+    uint64_t now = sim->steps_done;
+    if (cheaper && now - c->ng_timed_at >= EXPLORE_STEPS && window < grid / COST_MARGIN) return 0;
+    if (!cheaper && !c->fallback && now - c->ug_timed_at >= EXPLORE_STEPS) return 1;
+    return cheaper;
+}
+
