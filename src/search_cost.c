@@ -69,4 +69,3 @@ int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, int need) {
     if (!cheaper && !c->fallback && now - c->ug_timed_at >= EXPLORE_STEPS) return 1;
     return cheaper;
 }
-
