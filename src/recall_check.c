@@ -26,6 +26,10 @@
 /* Checks in a row that allow a smaller radius before it is lowered. */
 #define CALM_CHECKS 3
 
+/* Motion between checks (99th percentile, in R) past which they come twice
+ * as often. */
+#define FAST_MOTION 3.0
+
 /* A shape is re-chosen when an axis drifts this far from the ideal one. */
 #define SHAPE_DRIFT 0.1
 
@@ -476,6 +480,8 @@ static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, in
                               int radius_before, double moved) {
     const ngridi_check *c = &sim->check;
     if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
+    /* Fast motion halves it: an impact can fall between two checks. */
+    if (moved > FAST_MOTION) return NGRIDI_CHECK_EVERY / 2;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     double room = target + 0.75 * (1.0 - target);
     int steady = !was_fallback && !pick->replace && pick->radius == radius_before &&
