@@ -584,9 +584,18 @@ int ngridi_check_run(ngrid_sim *sim) {
             status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
         if (status == NGRID_OK) status = ngridi_sim_set_radius(sim, pick.radius);
         /* With a recall target, what the window misses is completed, until
-         * the next check looks again (a fresh lattice is looked at then). */
+         * the next check looks again; a fresh lattice is checked on the device
+         * at once, or its misses would go uncompleted for an interval
+         * (measured: the falling layer's penetration 0.77-1.79 R from run to
+         * run as least cost switched searches, the uniform grid's 0.81). */
         ngridi_completion_clear(sim);
-        if (status == NGRID_OK && target > 0.0 && !pick.fallback && !pick.replace && found)
+        if (status == NGRID_OK && target > 0.0 && !pick.fallback && pick.replace) {
+            free(found);
+            status = ngridi_exact_contacts(sim, (uint32_t)pick.radius + 1, fresh, &found,
+                                           &found_count);
+            if (status == NGRID_OK) pick.estimate = recall_at(fresh, pick.radius);
+        }
+        if (status == NGRID_OK && target > 0.0 && !pick.fallback && found)
             status = hand_to_completion(sim, found, found_count, (uint32_t)pick.radius);
         if (status == NGRID_OK) {
             c->interval = next_interval(sim, &pick, was_fallback, radius_before, moved);
