@@ -591,8 +591,8 @@ int ngridi_check_run(ngrid_sim *sim) {
         ngridi_completion_clear(sim);
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && pick.replace) {
             free(found);
-            status = ngridi_exact_contacts(sim, (uint32_t)pick.radius + 1, fresh, &found,
-                                           &found_count);
+            status =
+                ngridi_exact_contacts(sim, (uint32_t)pick.radius + 1, fresh, &found, &found_count);
             if (status == NGRID_OK) pick.estimate = recall_at(fresh, pick.radius);
         }
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && found)
