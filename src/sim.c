@@ -68,9 +68,9 @@ int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local,
     int record = sim->recording && phase > 0;
     int timed = sim->check.timing && (phase == NGRID_PHASE_ORGANIZE || phase == NGRID_PHASE_GATHER);
     cl_event event = NULL;
-    NGRIDI_CL(ctx, clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global,
-                                          local ? &local : NULL, 0, NULL,
-                                          record || timed ? &event : NULL));
+    NGRIDI_CL(ctx,
+              clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global, local ? &local : NULL, 0,
+                                     NULL, record || timed ? &event : NULL));
     if (record) keep_span(&sim->first_event[phase], &sim->last_event[phase], event);
     if (timed) keep_span(&sim->check.timed_first, &sim->check.timed_last, event);
     if (event) clReleaseEvent(event);
@@ -488,7 +488,8 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
         if (sim->recording) release_events(sim);
         /* The step before a check is timed, so the check knows what its
          * search costs (NGRID_PARAM_LEAST_COST). */
-        sim->check.timing = ngridi_check_enabled(sim) && sim->steps_done + 1 >= sim->check.next_step;
+        sim->check.timing =
+            ngridi_check_enabled(sim) && sim->steps_done + 1 >= sim->check.next_step;
         if (sim->check.timing) {
             ngridi_check_release(sim);
             sim->check.timed_method = ngridi_search_method(sim);
