@@ -167,6 +167,7 @@ typedef struct ngridi_check {
     uint32_t interval;       /* steps from this check to the next */
     float *last_pos;         /* positions by id at the last check, for the motion since */
     int last_pos_set;        /* last_pos holds this state's positions */
+    uint64_t last_pos_step;  /* steps_done when last_pos was kept */
     double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
     /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of
      * one step's organize and gather, timed on the step before a check. */

@@ -98,6 +98,7 @@ static double motion_since_last(ngrid_sim *sim, const float *pos) {
     }
     memcpy(c->last_pos, pos, floats * sizeof *pos);
     c->last_pos_set = 1;
+    c->last_pos_step = sim->steps_done;
     return moved;
 }
 
@@ -471,17 +472,20 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
 
 /* Steps to the next check. A window that holds its radius and the aim
  * with room to spare, in a scene that has moved less than R since the last
- * check (moved: in R, < 0 unknown), is checked less and less often, up to
- * NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the more the larger
- * the run); any change starts over at NGRIDI_CHECK_EVERY. On the uniform
+ * check (moved: in R, over `steps` steps; < 0 unknown), is checked less and
+ * less often, up to NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the
+ * more the larger the run); any change starts over at NGRIDI_CHECK_EVERY. On the uniform
  * grid, once its first interval is timed, the check only asks whether a
  * window would do again: every NGRIDI_FALLBACK_CHECK_EVERY. */
 static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
-                              int radius_before, double moved) {
+                              int radius_before, double moved, uint64_t steps) {
     const ngridi_check *c = &sim->check;
     if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
-    /* Fast motion halves it: an impact can fall between two checks. */
-    if (moved > FAST_MOTION) return NGRIDI_CHECK_EVERY / 2;
+    /* Fast motion halves it: an impact can fall between two checks. The
+     * motion is taken per NGRIDI_CHECK_EVERY steps, so that the halved
+     * interval does not halve it back. */
+    double per_check = steps > 0 ? moved * NGRIDI_CHECK_EVERY / (double)steps : 0.0;
+    if (moved > 0.0 && per_check > FAST_MOTION) return NGRIDI_CHECK_EVERY / 2;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     double room = target + 0.75 * (1.0 - target);
     int steady = !was_fallback && !pick->replace && pick->radius == radius_before &&
@@ -562,6 +566,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int status = ngridi_cost_harvest(sim);
     if (status == NGRID_OK) status = read_records(sim, &s);
+    uint64_t steps_since = sim->steps_done - c->last_pos_step;
     double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
     /* With a recall target, the lattice in use is checked whole, on the
      * device, and the contacts beyond the window go to the exact completion;
@@ -598,7 +603,8 @@ int ngridi_check_run(ngrid_sim *sim) {
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && found)
             status = hand_to_completion(sim, found, found_count, (uint32_t)pick.radius);
         if (status == NGRID_OK) {
-            c->interval = next_interval(sim, &pick, was_fallback, radius_before, moved);
+            c->interval =
+                next_interval(sim, &pick, was_fallback, radius_before, moved, steps_since);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
             c->estimate = pick.estimate;

@@ -349,6 +349,43 @@ static void test_completion_finds_every_contact(void **state) {
     ngrid_sim_destroy(sim);
 }
 
+/* Checks come as the scene needs them: a still pile (no gravity, at rest)
+ * stretches the interval up to NGRIDI_CHECK_EVERY_MAX; the same pile moving
+ * fast (every particle 0.5 R a step, so over 3 R between checks) brings it
+ * down to half of NGRIDI_CHECK_EVERY. */
+static void test_check_interval_follows_motion(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const uint32_t n = 4096;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_GRAVITY_Y, 0.0));
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0));
+    float *pos = ngt_alloc(sizeof(float) * n * 3), *vel = ngt_alloc(sizeof(float) * n * 3);
+    /* A 16^3 block at 2.2 R spacing: no contacts, nothing to push it. */
+    const float spacing = 2.2f / 64.0f;
+    for (uint32_t i = 0; i < n; i++) {
+        pos[3 * i] = -0.5f + spacing * (float)(i % 16);
+        pos[3 * i + 1] = -0.5f + spacing * (float)(i / 16 % 16);
+        pos[3 * i + 2] = -0.5f + spacing * (float)(i / 256);
+    }
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
+    for (int checks = 0; checks < 6; checks++)
+        NGT_OK(ctx, ngrid_sim_step(sim, (uint32_t)(sim->check.next_step - sim->steps_done + 1)));
+    assert_int_equal(sim->check.next_step - sim->steps_done + 1, NGRIDI_CHECK_EVERY_MAX);
+    for (uint32_t i = 0; i < n; i++) {
+        vel[3 * i] = 0.5f / 64.0f / 0.5f; /* 0.5 R a step at the default dt 0.5 */
+        vel[3 * i + 1] = vel[3 * i + 2] = 0.0f;
+    }
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    for (int checks = 0; checks < 2; checks++)
+        NGT_OK(ctx, ngrid_sim_step(sim, (uint32_t)(sim->check.next_step - sim->steps_done + 1)));
+    assert_int_equal(sim->check.next_step - sim->steps_done + 1, NGRIDI_CHECK_EVERY / 2);
+    free(pos);
+    free(vel);
+    ngrid_sim_destroy(sim);
+}
+
 /* LEAST_COST times the uniform grid as soon as the window is timed (at the
  * check after the first, by step 40 however steady the window), and the
  * target still holds; LEAST_COST 0 runs the window only and repeats bit for
@@ -417,6 +454,7 @@ int main(void) {
         cmocka_unit_test(test_fallback_and_fixed_radius),
         cmocka_unit_test(test_exact_check_equals_brute),
         cmocka_unit_test(test_completion_finds_every_contact),
+        cmocka_unit_test(test_check_interval_follows_motion),
         cmocka_unit_test(test_least_cost),
         cmocka_unit_test(test_switch_to_cubic),
     };
