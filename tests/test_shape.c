@@ -195,6 +195,15 @@ static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
     return v;
 }
 
+/* A 3D sim of n particles holding recall target `target` with windows only
+ * (LEAST_COST 0: no switch to the uniform grid for cost, runs repeat). */
+static ngrid_sim *window_sim(ngrid_context *ctx, uint32_t n, double target) {
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, target));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    return sim;
+}
+
 /* The default recall target on a collapsing block, windows only (no
  * switch for cost): the target holds against the exact search at every
  * sample, the estimate tracks it, and the lattice follows the block into a
@@ -202,9 +211,7 @@ static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
 static void test_collapse_holds_recall_target(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
-    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99)); /* the default */
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    ngrid_sim *sim = window_sim(ctx, n, 0.99); /* the default target */
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     uint32_t start[3], end[3];
     NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));
@@ -326,9 +333,7 @@ static void test_exact_check_equals_brute(void **state) {
 static void test_completion_finds_every_contact(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
-    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.9));
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    ngrid_sim *sim = window_sim(ctx, n, 0.9);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     NGT_OK(ctx, ngrid_sim_step(sim, 400));
     float *pos = ngt_alloc(sizeof(float) * n * 3), *vel = ngt_alloc(sizeof(float) * n * 3);
@@ -356,9 +361,7 @@ static void test_completion_finds_every_contact(void **state) {
 static void test_check_interval_follows_motion(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 4096;
-    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.99));
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
+    ngrid_sim *sim = window_sim(ctx, n, 0.99);
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_GRAVITY_Y, 0.0));
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0));
     float *pos = ngt_alloc(sizeof(float) * n * 3), *vel = ngt_alloc(sizeof(float) * n * 3);
