@@ -193,28 +193,33 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
     overlap[i] = deepest;
 }
 
-/* The neighborhood grid's recall check (src/exact_contacts.c), on records
- * the uniform grid has put in cell order: every exact contact of every
- * particle, binned by the lattice distance (Chebyshev, in cells) between
- * the two particles' lattice cells (cell_of, by id; lattice lx x ly x ...),
- * the last of NG_CHECK_BINS bins holding the farther ones; and those at
- * distance >= edge listed as (id, other id, distance) up to `capacity`,
- * their number in found_count[0] even past it. */
-__kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
-                               uint records, ngrid_grid G, ngrid_physics P,
-                               __global const uint *cell_of, uint lx, uint ly, uint edge,
-                               __global uint *bins, __global uint *found,
-                               __global uint *found_count, uint capacity) {
-    uint i = get_global_id(0);
-    if (i >= records) return;
+/* The neighborhood grid's recall check (src/completion.c), on records the
+ * uniform grid has put in cell order: every exact contact of every
+ * particle, binned by its per-axis lattice offset (|dx|, |dy|, |dz| in
+ * cells between the two particles' lattice cells: cell_of, by id; lattice
+ * lx x ly x ...), NG_CHECK_BINS bins per axis, the last holding the farther
+ * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)); and those outside the
+ * window (radius window.x, .y, .z) listed as (id, other id, offset packed
+ * x | y << 8 | z << 16, each capped at 255) up to `capacity`, their number
+ * in found_count[0] even past it. The histogram is counted per work-group
+ * in local memory: most contacts fall in a few bins. */
+#if NG_DIMS == 3
+#define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS * NG_CHECK_BINS)
+#else
+#define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS)
+#endif
+
+inline uint offset_bin(int d) { return (uint)min(d, NG_CHECK_BINS - 1); }
+
+inline void check_contacts(__global const float4 *pos, __global const uint *cell_first, uint i,
+                           ngrid_grid G, ngrid_physics P, __global const uint *cell_of, uint lx,
+                           uint ly, int4 window, __local uint *hist, __global uint *found,
+                           __global uint *found_count, uint capacity) {
     float4 p = pos[i];
     uint id = record_id(p);
     if (id >= P.particle_count) return;
     uint own = cell_of[id];
     int ox = (int)(own % lx), oy = (int)((own / lx) % ly), oz = (int)(own / (lx * ly));
-    uint hist[NG_CHECK_BINS];
-    for (int b = 0; b < NG_CHECK_BINS; b++)
-        hist[b] = 0u;
     int x0, x1, y0, y1, z0, z1;
     cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
     float collide_dist = 2.0f * P.radius;
@@ -232,19 +237,37 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
                 uint at = cell_of[other];
                 int dx = abs((int)(at % lx) - ox), dy = abs((int)((at / lx) % ly) - oy);
                 int dz = abs((int)(at / (lx * ly)) - oz);
-                uint d = (uint)max(dx, max(dy, dz));
-                hist[min(d, (uint)NG_CHECK_BINS - 1u)]++;
-                if (d < edge) continue;
+                atomic_inc(
+                    &hist[offset_bin(dx) +
+                          NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))]);
+                if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
                 uint slot = atomic_inc(found_count);
                 if (slot < capacity) {
                     found[3 * slot] = id;
                     found[3 * slot + 1] = other;
-                    found[3 * slot + 2] = d;
+                    found[3 * slot + 2] =
+                        (uint)min(dx, 255) | (uint)min(dy, 255) << 8 | (uint)min(dz, 255) << 16;
                 }
             }
         }
     }
-    for (int b = 0; b < NG_CHECK_BINS; b++)
+}
+
+__kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
+                               uint records, ngrid_grid G, ngrid_physics P,
+                               __global const uint *cell_of, uint lx, uint ly, int4 window,
+                               __global uint *bins, __global uint *found,
+                               __global uint *found_count, uint capacity) {
+    __local uint hist[CHECK_HISTOGRAM];
+    uint i = get_global_id(0), at = get_local_id(0), group = get_local_size(0);
+    for (uint b = at; b < CHECK_HISTOGRAM; b += group)
+        hist[b] = 0u;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (i < records)
+        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, hist, found, found_count,
+                       capacity);
+    barrier(CLK_LOCAL_MEM_FENCE);
+    for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         if (hist[b]) atomic_add(&bins[b], hist[b]);
 }
 

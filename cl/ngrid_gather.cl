@@ -1,14 +1,21 @@
-/* Extended Moore gather: each particle visits the (2r+1)^d - 1 cells around
- * its own in lattice index space, clipped at the lattice border, and sums
- * the contact impulses of those it touches. The window is symmetric, so if i
- * sees j then j sees i and impulses stay pairwise equal and opposite. */
+/* Extended Moore gather: each particle visits the cells within its window
+ * around its own in lattice index space (radius rx, ry, rz per axis: the
+ * (2rx+1)(2ry+1)(2rz+1) - 1 cells of the box), clipped at the lattice
+ * border, and sums the contact impulses of those it touches. The window is
+ * symmetric, so if i sees j then j sees i and impulses stay pairwise equal
+ * and opposite. */
 
-/* Specialized builds fix the radius at compile time so the loops unroll;
- * generic builds (NGRID_PARAM_SPECIALIZE = 0) read it from the argument. */
-#ifdef NG_RADIUS
-#define WINDOW_RADIUS NG_RADIUS
+/* The window's radius per axis, from the int4 argument `window` (z is 0 in
+ * 2D); specialized builds of small windows fix it at compile time
+ * (NG_WINDOW_X, _Y, _Z from the host) so the loops unroll. */
+#ifdef NG_WINDOW_X
+#define WINDOW_X NG_WINDOW_X
+#define WINDOW_Y NG_WINDOW_Y
+#define WINDOW_Z NG_WINDOW_Z
 #else
-#define WINDOW_RADIUS radius_cells
+#define WINDOW_X window.x
+#define WINDOW_Y window.y
+#define WINDOW_Z window.z
 #endif
 
 /* The contact terms of the particle in cell c (record p, velocity v) from
@@ -85,13 +92,13 @@ inline void visit_row(__global const float4 *pos, __global const float4 *vel,
     }
 }
 
-/* From this radius on, rows of the window are tested eight cells at a time
- * (2r + 1 >= 7 fills a float8); below it the scalar window is faster. */
+/* From this x radius on, rows of the window are tested eight cells at a
+ * time (2r + 1 >= 7 fills a float8); below it the scalar window is faster. */
 #define ROW_PREFILTER_RADIUS 3
 
 __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *vel,
                            __global const float *soa, uint stride, __global float4 *impulse,
-                           __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
+                           __global uint *counts, uint lx, uint ly, uint lz, int4 window,
                            ngrid_physics P) {
     uint c = get_global_id(0);
     if (c >= lx * ly * lz) return;
@@ -103,9 +110,9 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     }
     float4 v = vel[c];
     int cx = (int)(c % lx), cy = (int)((c / lx) % ly), cz = (int)(c / (lx * ly));
-    int r = WINDOW_RADIUS;
+    int r = WINDOW_X, yr = WINDOW_Y;
 #if NG_DIMS == 3
-    int zr = WINDOW_RADIUS;
+    int zr = WINDOW_Z;
 #else
     int zr = 0;
 #endif
@@ -113,7 +120,7 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     float4 sum = (float4)(0.0f);
     uint touching = 0;
     int x0 = max(cx - r, 0), x1 = min(cx + r, (int)lx - 1);
-    int y0 = max(cy - r, 0), y1 = min(cy + r, (int)ly - 1);
+    int y0 = max(cy - yr, 0), y1 = min(cy + yr, (int)ly - 1);
     int z0 = max(cz - zr, 0), z1 = min(cz + zr, (int)lz - 1);
     /* Every path visits the same cells in the same order: the same bits. */
     if (r >= ROW_PREFILTER_RADIUS) {
@@ -125,12 +132,12 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
             for (int y = y0; y <= y1; y++)
                 visit_row(pos, vel, px, py, pz, (uint)(y + (int)ly * z) * lx, x0, x1, c, p, v, id,
                           collide_dist, guard, &sum, &touching, P);
-    } else if (cx >= r && cx + r < (int)lx && cy >= r && cy + r < (int)ly && cz >= zr &&
+    } else if (cx >= r && cx + r < (int)lx && cy >= yr && cy + yr < (int)ly && cz >= zr &&
                cz + zr < (int)lz) {
         /* Interior: a fixed window at fixed offsets from c (compile-time when
          * specialized, so the loops unroll). */
         for (int dz = -zr; dz <= zr; dz++)
-            for (int dy = -r; dy <= r; dy++)
+            for (int dy = -yr; dy <= yr; dy++)
                 for (int dx = -r; dx <= r; dx++) {
                     if (dx == 0 && dy == 0 && dz == 0) continue;
                     uint j = (uint)((int)c + dx + (int)lx * (dy + (int)ly * dz));
@@ -172,7 +179,7 @@ __kernel void ngrid_complete(__global const float4 *pos, __global const float4 *
                              __global float4 *impulse, __global uint *counts,
                              __global const uint *cell_of, __global const uint *owners,
                              __global const uint *start, uint owner_count,
-                             __global const uint *partners, uint lx, uint ly, int radius_cells,
+                             __global const uint *partners, uint lx, uint ly, int4 window,
                              ngrid_physics P) {
     uint k = get_global_id(0);
     if (k >= owner_count) return;
@@ -186,7 +193,7 @@ __kernel void ngrid_complete(__global const float4 *pos, __global const float4 *
         uint j = cell_of[partners[e]];
         int dx = abs((int)(j % lx) - cx), dy = abs((int)((j / lx) % ly) - cy);
         int dz = abs((int)(j / (lx * ly)) - cz);
-        if (max(dx, max(dy, dz)) <= radius_cells) continue;
+        if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
         visit(pos, vel, j, p, v, id, collide_dist, &sum, &touching, P);
     }
     sum.w = (float)touching;

@@ -9,7 +9,7 @@
  * Lane for lane it executes the arithmetic of ngrid_gather (cl/physics.cl's
  * shape_contact and pair_push for spheres) over the same cells in the same
  * order, so both kernels give the same bits. Spheres only; boxes use
- * ngrid_gather. WINDOW_RADIUS is that file's (compile-time when specialized). */
+ * ngrid_gather. WINDOW_X, _Y, _Z are that file's (compile-time when specialized). */
 
 /* NG_ROW_WIDTH, 4, 8 or 16, comes with the build options (per device). */
 #if NG_ROW_WIDTH == 16
@@ -78,15 +78,15 @@ inline int row_any(ROWI mask) {
 
 /* Specialized small windows unroll their rows (the self offset and the lane
  * masks resolve at compile time); larger ones would only grow the code. */
-#if defined(NG_RADIUS) && NG_RADIUS <= 3
+#if defined(NG_WINDOW_X)
 #define ROW_UNROLL _Pragma("unroll")
 #else
 #define ROW_UNROLL
 #endif
 
-/* The largest window radius the kernel sees (the host's cap when generic). */
-#ifdef NG_RADIUS
-#define ROW_RADIUS_CAP NG_RADIUS
+/* The largest x radius the kernel sees (the host's cap when generic). */
+#ifdef NG_WINDOW_X
+#define ROW_RADIUS_CAP NG_WINDOW_X
 #else
 #define ROW_RADIUS_CAP NG_ROW_MAX_RADIUS
 #endif
@@ -207,7 +207,7 @@ inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touchi
 }
 
 __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
-                                __global uint *counts, uint lx, uint ly, uint lz, int radius_cells,
+                                __global uint *counts, uint lx, uint ly, uint lz, int4 window,
                                 ngrid_physics P) {
     uint chunks = (lx + NG_ROW_WIDTH - 1) / NG_ROW_WIDTH;
     uint item = get_global_id(0);
@@ -232,10 +232,10 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     ROWF v_x = ROW_LOAD(vx + first), v_y = ROW_LOAD(vy + first);
 #if NG_DIMS == 3
     ROWF p_z = ROW_LOAD(pz + first), v_z = ROW_LOAD(vz + first);
-    const int zr = WINDOW_RADIUS, r = WINDOW_RADIUS;
+    const int zr = WINDOW_Z, yr = WINDOW_Y, r = WINDOW_X;
 #else
     ROWF p_z = (ROWF)(0.0f), v_z = (ROWF)(0.0f); /* unused: row_difference gives z = 0 */
-    const int zr = 0, r = WINDOW_RADIUS;
+    const int zr = 0, yr = WINDOW_Y, r = WINDOW_X;
 #endif
     const float collide_dist = 2.0f * P.radius, guard = touch_guard(collide_dist, P);
     ROWF sum_x = (ROWF)(0.0f), sum_y = (ROWF)(0.0f), sum_z = (ROWF)(0.0f);
@@ -249,7 +249,7 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     for (int dz = -zr; dz <= zr; dz++) {
         if (z + dz < 0 || z + dz >= (int)lz) continue;
         ROW_UNROLL
-        for (int dy = -r; dy <= r; dy++) {
+        for (int dy = -yr; dy <= yr; dy++) {
             if (y + dy < 0 || y + dy >= (int)ly) continue;
             int row_shift = (int)lx * (dy + (int)ly * dz);
             ROW_UNROLL

@@ -1,7 +1,8 @@
 /* Exact completion of the neighborhood grid's window: the recall check
- * finds every exact contact on the host, and hands the ones at or beyond
- * the window's edge to the device as lists by id; every gather until the
- * next check adds those that lie beyond the window then (cl/ngrid_gather.cl,
+ * finds every exact contact (on the device, ngridi_exact_contacts below),
+ * and hands the ones outside the window to the device as lists by id;
+ * every gather until the next check adds those that lie outside the window
+ * then (cl/ngrid_gather.cl,
  * ngrid_complete). The pairs a window misses in a settled pile are the same
  * step after step (measured: 69 of 112,110 contacts in the 3D paper pile at
  * step 1,000, r = 3, all at lattice distance 4, half of them overlapping by
@@ -89,7 +90,7 @@ int ngridi_completion_enqueue(ngrid_sim *sim) {
     ngridi_physics_from_sim(sim, &phys);
     cl_uint owners = k->owner_count;
     cl_uint lx = sim->lattice[0], ly = sim->lattice[1];
-    cl_int radius = (cl_int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    cl_int4 window = {{sim->window[0], sim->window[1], sim->window[2], 0}};
     cl_kernel add = sim->kernels->complete;
     cl_int err = CL_SUCCESS;
     cl_uint arg = 0;
@@ -104,7 +105,7 @@ int ngridi_completion_enqueue(ngrid_sim *sim) {
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->partners);
     err |= clSetKernelArg(add, arg++, sizeof lx, &lx);
     err |= clSetKernelArg(add, arg++, sizeof ly, &ly);
-    err |= clSetKernelArg(add, arg++, sizeof radius, &radius);
+    err |= clSetKernelArg(add, arg++, sizeof window, &window);
     err |= clSetKernelArg(add, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
     int status = map_cells(sim, NGRID_PHASE_GATHER);
@@ -121,14 +122,24 @@ static int compare_triples(const void *a, const void *b) {
     return (x[1] > y[1]) - (x[1] < y[1]);
 }
 
-int ngridi_exact_contacts(ngrid_sim *sim, uint32_t edge, double hist[NGRIDI_CHECK_BINS],
+int ngridi_offset_in_window(uint32_t packed, const int window[3]) {
+    return (int)(packed & 0xFFu) <= window[0] && (int)(packed >> 8 & 0xFFu) <= window[1] &&
+           (int)(packed >> 16 & 0xFFu) <= window[2];
+}
+
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], double hist[NGRIDI_CHECK_HISTOGRAM],
                           uint32_t **found, uint32_t *found_count) {
     ngrid_context *ctx = sim->ctx;
     ngridi_completion *k = &sim->completion;
     uint32_t capacity = NGRIDI_EXACT_FOUND_CAP(sim->particle_count);
     *found = NULL;
     *found_count = 0;
-    int status = ngridi_buffer_reserve(ctx, &k->bins, NGRIDI_CHECK_BINS * sizeof(cl_uint));
+    /* Zeros to clear the counters with, then the histogram read back: the
+     * queue is in order, so the read lands after the writes have read it. */
+    cl_uint *bins = calloc(NGRIDI_CHECK_HISTOGRAM, sizeof *bins), count = 0;
+    NGRIDI_FAIL_IF(ctx, !bins, NGRID_ERR_OUT_OF_MEMORY, "recall check: out of host memory");
+    size_t bin_bytes = NGRIDI_CHECK_HISTOGRAM * sizeof *bins;
+    int status = ngridi_buffer_reserve(ctx, &k->bins, bin_bytes);
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &k->found, (size_t)capacity * 3 * sizeof(cl_uint));
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &k->found_count, sizeof(cl_uint));
@@ -137,39 +148,35 @@ int ngridi_exact_contacts(ngrid_sim *sim, uint32_t edge, double hist[NGRIDI_CHEC
      * lattice stays as it is, and the search its kernels' own. */
     int lattice = sim->cur;
     if (status == NGRID_OK) status = ngridi_hash_organize(sim, 0);
-    cl_uint zero[NGRIDI_CHECK_BINS + 1] = {0};
-    if (status == NGRID_OK)
-        status = cl_status(ctx,
-                           clEnqueueWriteBuffer(ctx->queue, k->bins, CL_FALSE, 0,
-                                                sizeof(cl_uint) * NGRIDI_CHECK_BINS, zero, 0, NULL,
-                                                NULL),
-                           "clEnqueueWriteBuffer");
-    if (status == NGRID_OK)
-        status = cl_status(ctx,
-                           clEnqueueWriteBuffer(ctx->queue, k->found_count, CL_FALSE, 0,
-                                                sizeof(cl_uint), zero, 0, NULL, NULL),
-                           "clEnqueueWriteBuffer");
-    if (status == NGRID_OK)
-        status =
-            ngridi_hash_check(sim, k->cell_of, edge, k->bins, k->found, k->found_count, capacity);
-    sim->cur = lattice;
-    cl_uint bins[NGRIDI_CHECK_BINS], count = 0;
     if (status == NGRID_OK)
         status = cl_status(
             ctx,
-            clEnqueueReadBuffer(ctx->queue, k->bins, CL_FALSE, 0, sizeof bins, bins, 0, NULL, NULL),
+            clEnqueueWriteBuffer(ctx->queue, k->bins, CL_FALSE, 0, bin_bytes, bins, 0, NULL, NULL),
+            "clEnqueueWriteBuffer");
+    if (status == NGRID_OK)
+        status = cl_status(ctx,
+                           clEnqueueWriteBuffer(ctx->queue, k->found_count, CL_FALSE, 0,
+                                                sizeof(cl_uint), bins, 0, NULL, NULL),
+                           "clEnqueueWriteBuffer");
+    if (status == NGRID_OK)
+        status =
+            ngridi_hash_check(sim, k->cell_of, window, k->bins, k->found, k->found_count, capacity);
+    sim->cur = lattice;
+    if (status == NGRID_OK)
+        status = cl_status(
+            ctx,
+            clEnqueueReadBuffer(ctx->queue, k->bins, CL_FALSE, 0, bin_bytes, bins, 0, NULL, NULL),
             "clEnqueueReadBuffer");
     if (status == NGRID_OK)
         status = cl_status(ctx,
                            clEnqueueReadBuffer(ctx->queue, k->found_count, CL_TRUE, 0, sizeof count,
                                                &count, 0, NULL, NULL),
                            "clEnqueueReadBuffer");
-    if (status != NGRID_OK) {
-        clFinish(ctx->queue);
-        return status;
-    }
-    for (int b = 0; b < NGRIDI_CHECK_BINS; b++)
+    if (status != NGRID_OK) clFinish(ctx->queue);
+    for (int b = 0; status == NGRID_OK && b < NGRIDI_CHECK_HISTOGRAM; b++)
         hist[b] = (double)bins[b];
+    free(bins);
+    if (status != NGRID_OK) return status;
     if (count > capacity) {
         *found_count = UINT32_MAX;
         return NGRID_OK;

@@ -188,8 +188,8 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }
 
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins, cl_mem found,
-                      cl_mem found_count, cl_uint capacity) {
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], cl_mem bins,
+                      cl_mem found, cl_mem found_count, cl_uint capacity) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->hash_check;
     ngridi_grid grid;
@@ -197,6 +197,7 @@ int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins,
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1];
+    cl_int4 edge = {{window[0], window[1], window[2], 0}};
     cl_uint arg = 0;
     cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->pos[sim->cur]);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
@@ -212,5 +213,6 @@ int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins,
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &found_count);
     err |= clSetKernelArg(k, arg++, sizeof capacity, &capacity);
     NGRIDI_CL(ctx, err);
-    return ngridi_enqueue(sim, k, records, 0, 0);
+    /* A work-group shares one local histogram: as many as the lane kernels'. */
+    return ngridi_enqueue(sim, k, records, ngridi_lane_group(ctx, k), 0);
 }

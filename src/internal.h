@@ -136,9 +136,18 @@ enum { NGRIDI_FPARAMS = 19 };
  * ROW_UNROLL in cl/ngrid_gather_rows.cl); larger ones share one build. */
 #define NGRIDI_UNROLLED_MAX_RADIUS 3
 #define NGRIDI_MAX_RADIUS_SLOTS (NGRIDI_MAX_RADIUS + 1)
-/* The recall check's lattice-distance bins, 0..NGRIDI_MAX_RADIUS + 1, the
- * last holding the farther ones (NG_CHECK_BINS in cl/hash.cl). */
+/* The recall check's lattice-offset bins per axis, 0..NGRIDI_MAX_RADIUS + 1,
+ * the last holding the farther ones (NG_CHECK_BINS in cl/hash.cl); its
+ * histogram has one bin per (x, y, z) offset: x + BINS (y + BINS z). */
 #define NGRIDI_CHECK_BINS (NGRIDI_MAX_RADIUS + 2)
+#define NGRIDI_CHECK_HISTOGRAM (NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS)
+
+/* The recall of every window (radius x, y, z per axis, each
+ * 0..NGRIDI_MAX_RADIUS) on one lattice, from a check's histogram (window.c). */
+typedef struct ngridi_recall_table {
+    double at[NGRIDI_MAX_RADIUS_SLOTS][NGRIDI_MAX_RADIUS_SLOTS]
+             [NGRIDI_MAX_RADIUS_SLOTS]; /* z y x */
+} ngridi_recall_table;
 
 /* Most contacts beyond the window one exact check lists: far more than a
  * window meeting its target leaves (below 0.5% of the contacts). */
@@ -168,15 +177,18 @@ typedef struct ngridi_check {
     float *last_pos;         /* positions by id at the last check, for the motion since */
     int last_pos_set;        /* last_pos holds this state's positions */
     uint64_t last_pos_step;  /* steps_done when last_pos was kept */
-    double last_recall[NGRIDI_MAX_RADIUS_SLOTS]; /* by radius at the last check; < 0: none */
+    ngridi_recall_table last_recall; /* by window at the last check */
+    int last_recall_set;             /* last_recall holds the lattice in use */
     /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of
      * one step's organize and gather, timed on the step before a check. */
-    int timing;                            /* this step's search is timed */
-    cl_event timed_first, timed_last;      /* its first and last kernels */
-    int timed_method, timed_radius;        /* what ran in it */
-    double ms_ug;                          /* the uniform grid's; < 0: not yet timed */
-    double ms_ng[NGRIDI_MAX_RADIUS_SLOTS]; /* the window's, by radius; < 0: not yet */
-    uint64_t ug_timed_at, ng_timed_at;     /* steps_done when each was last timed */
+    int timing;                        /* this step's search is timed */
+    cl_event timed_first, timed_last;  /* its first and last kernels */
+    int timed_method, timed_window[3]; /* what ran in it */
+    double ms_ug;                      /* the uniform grid's; < 0: not yet timed */
+    /* The window's, by its largest radius, and the cells it was timed at. */
+    double ms_ng[NGRIDI_MAX_RADIUS_SLOTS]; /* < 0: not yet */
+    double ms_ng_cells[NGRIDI_MAX_RADIUS_SLOTS];
+    uint64_t ug_timed_at, ng_timed_at; /* steps_done when each was last timed */
 } ngridi_check;
 
 struct ngrid_sim {
@@ -204,6 +216,7 @@ struct ngrid_sim {
     cl_mem sort_changed;    /* one uint: set by a sort pass that moved anything */
     cl_mem sort_flags;      /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
     int lattice_valid;      /* records are in lattice order (not after the uniform grid) */
+    int window[3];          /* the gather's radius per axis (z 0 in 2D); NG_RADIUS the largest */
     int verlet_started;     /* VERLET's opening half kick is done */
     int sort_rounds;        /* rounds the last sort_until_sorted took */
 
@@ -276,8 +289,10 @@ int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local,
 /* Rebuilds the lattice from the id-order staging buffer and sorts it fully. */
 int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
 
-/* Sets the window radius (1..NGRIDI_MAX_RADIUS), selecting its kernel variant. */
-int ngridi_sim_set_radius(ngrid_sim *sim, int radius);
+/* Sets the window's radius per axis (each 0..NGRIDI_MAX_RADIUS, the largest
+ * >= 1, z 0 in 2D), selecting its kernel variant; NG_RADIUS reads the
+ * largest. */
+int ngridi_sim_set_window(ngrid_sim *sim, const int window[3]);
 
 /* ---- the lattice on the host (lattice.c) ---- */
 
@@ -300,6 +315,30 @@ void ngridi_lattice_shape_auto(const float *pos, uint32_t n, uint32_t dims, doub
 int ngridi_lattice_place(const float *pos, uint32_t n, uint32_t dims, const uint32_t shape[3],
                          uint32_t *id_of_cell);
 
+/* ---- the window's shape (window.c) ---- */
+
+/* The recall table of a histogram of contacts by per-axis offset
+ * (NGRIDI_CHECK_HISTOGRAM bins; every window 1 with no contacts). */
+void ngridi_recall_table_fill(const double *hist, ngridi_recall_table *out);
+double ngridi_window_recall(const ngridi_recall_table *t, const int window[3]);
+/* Cells a window visits: (2x + 1)(2y + 1)(2z + 1). */
+double ngridi_window_cells(const int window[3]);
+/* Whether window's recall, less its fall since the last check (trend, the
+ * table then; NULL: none), reaches aim. */
+int ngridi_window_meets(const ngridi_recall_table *now, const ngridi_recall_table *trend,
+                        const int window[3], double aim);
+/* The window of fewest cells that meets aim (radius 1..NGRIDI_MAX_RADIUS on
+ * every axis, z 0 in 2D; ties to the smaller largest radius, then z, y, x
+ * smallest); 0 if none does. */
+int ngridi_window_cheapest(const ngridi_recall_table *now, const ngridi_recall_table *trend,
+                           double aim, uint32_t dims, int out[3]);
+/* Whether inner lies within outer on every axis. */
+int ngridi_window_within(const int inner[3], const int outer[3]);
+/* The symmetric window of NG_RADIUS r (z 0 in 2D). */
+void ngridi_window_of_radius(int r, uint32_t dims, int out[3]);
+/* The largest radius of a window. */
+int ngridi_window_largest(const int window[3]);
+
 /* ---- the recall check (recall_check.c) ---- */
 
 #define NGRIDI_CHECK_EVERY 10          /* steps between checks */
@@ -318,9 +357,9 @@ int ngridi_check_run(ngrid_sim *sim);
 void ngridi_check_release(ngrid_sim *sim);
 /* Books the timed step's device ms under the search that ran in it. */
 int ngridi_cost_harvest(ngrid_sim *sim);
-/* Whether the uniform grid should run instead of the window of radius
- * need (which meets the target): timed cheaper, or due to be timed. */
-int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, int need);
+/* Whether the uniform grid should run instead of the window `need` (which
+ * meets the target): timed cheaper, or due to be timed. */
+int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, const int need[3]);
 /* Frees what the check keeps between checks, and its events. */
 void ngridi_check_destroy(ngrid_sim *sim);
 /* The k-th smallest of v[0..count) by selection (v is reordered): linear on
@@ -356,8 +395,9 @@ int ngridi_ng_gather(ngrid_sim *sim);
 /* NG_ROW_WIDTH of the variant iparam calls for: the context's row width, at
  * most 8 for the uniform grid. */
 uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam);
-/* Build options of the sim's current kernel variant. */
-void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap);
+/* Build options of the kernel variant for iparam and window. */
+void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                             char *buf, size_t cap);
 
 /* ---- uniform grid (hash_method.c) and brute force (brute_method.c) ---- */
 
@@ -367,8 +407,8 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase);
 int ngridi_hash_collide(ngrid_sim *sim);
 /* On records ngridi_hash_organize ordered: the recall check's kernel
  * (ngrid_hash_check in cl/hash.cl), cell_of mapping ids to the lattice. */
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, cl_uint edge, cl_mem bins, cl_mem found,
-                      cl_mem found_count, cl_uint capacity);
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], cl_mem bins,
+                      cl_mem found, cl_mem found_count, cl_uint capacity);
 /* All pairs into sim->force, sim->counts and the overlap buffer. */
 int ngridi_brute_collide(ngrid_sim *sim);
 /* Allocates the uniform grid's buffers if they are missing. */
@@ -389,13 +429,16 @@ int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t
                           uint32_t owner_count, const uint32_t *partners);
 int ngridi_completion_enqueue(ngrid_sim *sim);
 /* The exact contacts of every particle, found on the device by the uniform
- * grid without disturbing the lattice: hist gets their number by lattice
- * distance (NGRIDI_CHECK_BINS, the last the farther), and *found (malloc'ed,
- * the caller frees it) the *found_count (id, other id, distance) triples at
- * distance >= edge, sorted; *found_count is UINT32_MAX when there were more
- * than NGRIDI_EXACT_FOUND_CAP(n) (and *found NULL). */
-int ngridi_exact_contacts(ngrid_sim *sim, uint32_t edge, double hist[NGRIDI_CHECK_BINS],
+ * grid without disturbing the lattice: hist gets their number by per-axis
+ * lattice offset (NGRIDI_CHECK_HISTOGRAM bins), and *found (malloc'ed, the
+ * caller frees it) the *found_count (id, other id, offset) triples outside
+ * `window`, sorted, the offset packed x | y << 8 | z << 16 (each capped at
+ * 255); *found_count is UINT32_MAX when there were more than
+ * NGRIDI_EXACT_FOUND_CAP(n) (and *found NULL). */
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], double hist[NGRIDI_CHECK_HISTOGRAM],
                           uint32_t **found, uint32_t *found_count);
+/* Whether a packed offset (as ngridi_exact_contacts lists) lies in window. */
+int ngridi_offset_in_window(uint32_t packed, const int window[3]);
 void ngridi_completion_clear(ngrid_sim *sim);
 void ngridi_completion_release(ngrid_sim *sim);
 

@@ -67,7 +67,8 @@ uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
     return ctx->row_width;
 }
 
-void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *buf, size_t cap) {
+void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                             char *buf, size_t cap) {
     snprintf(buf, cap,
              "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d "
              "-DNG_CHECK_BINS=%d",
@@ -84,12 +85,17 @@ void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, char *
     int gravity =
         FP(GRAVITY_X) != 0 || FP(GRAVITY_Y) != 0 || (sim->dims == 3 && FP(GRAVITY_Z) != 0);
     append(buf, cap, " -DNG_SPECIALIZED", 0);
-    /* Only the windows the gathers unroll get a build of their own: larger
-     * ones run the same loops at a run-time radius (the same bits), and the
-     * recall target moves among them, each new build a compile (measured:
-     * 27-47 ms/step over the 50 steps in which one first ran, PoCL). */
-    if (IP(NG_RADIUS) <= NGRIDI_UNROLLED_MAX_RADIUS)
-        append(buf, cap, " -DNG_RADIUS=%d", (int)IP(NG_RADIUS));
+    /* Only the windows the gathers unroll get a build of their own: the
+     * others run the same loops at a run-time radius (the same bits), and
+     * the recall target moves among them, each new build a compile
+     * (measured, PoCL on 2 cores: 2-7 s, where unrolling gains 0-15% of the
+     * gather at r <= 3). So only the symmetric small windows unroll. */
+    int symmetric = window[0] == window[1] && (sim->dims == 2 || window[1] == window[2]);
+    if (symmetric && window[0] <= NGRIDI_UNROLLED_MAX_RADIUS) {
+        append(buf, cap, " -DNG_WINDOW_X=%d", window[0]);
+        append(buf, cap, " -DNG_WINDOW_Y=%d", window[1]);
+        append(buf, cap, " -DNG_WINDOW_Z=%d", window[2]);
+    }
     append(buf, cap, " -DNG_INTEGRATOR=%d", (int)IP(INTEGRATOR));
     append(buf, cap, " -DNG_SHAPE=%d", (int)IP(SHAPE));
     append(buf, cap, " -DNG_FEAT_GRAVITY=%d", gravity);
@@ -299,9 +305,10 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
 /* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
 #define GATHER_ROW_PREFILTER_RADIUS 3
 
-/* The row gather also needs padding for the window: radii up to its cap. */
-static int use_row_gather(const ngrid_sim *sim, cl_int radius) {
-    return ngridi_uses_lane_kernels(sim) && radius <= NGRIDI_ROW_MAX_RADIUS;
+/* The row gather also needs padding for the window along its rows (x):
+ * radii up to its cap. */
+static int use_row_gather(const ngrid_sim *sim) {
+    return ngridi_uses_lane_kernels(sim) && sim->window[0] <= NGRIDI_ROW_MAX_RADIUS;
 }
 
 int ngridi_ng_gather(ngrid_sim *sim) {
@@ -311,8 +318,8 @@ int ngridi_ng_gather(ngrid_sim *sim) {
     ngridi_physics_from_sim(sim, &phys);
     cl_uint cells = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2];
     cl_uint stride = sim->soa_stride;
-    cl_int radius = (cl_int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-    int rows = use_row_gather(sim, radius);
+    cl_int4 window = {{sim->window[0], sim->window[1], sim->window[2], 0}};
+    int rows = use_row_gather(sim);
     cl_int err = clSetKernelArg(k->pack, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
     err |= clSetKernelArg(k->pack, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
     err |= clSetKernelArg(k->pack, 2, sizeof(cl_mem), &sim->soa);
@@ -331,11 +338,11 @@ int ngridi_ng_gather(ngrid_sim *sim) {
     err |= clSetKernelArg(g, arg++, sizeof lx, &lx);
     err |= clSetKernelArg(g, arg++, sizeof ly, &ly);
     err |= clSetKernelArg(g, arg++, sizeof lz, &lz);
-    err |= clSetKernelArg(g, arg++, sizeof radius, &radius);
+    err |= clSetKernelArg(g, arg++, sizeof window, &window);
     err |= clSetKernelArg(g, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
-    /* The per-cell kernel reads the copy only in its row prefilter (r >= 3). */
-    int status = rows || radius >= GATHER_ROW_PREFILTER_RADIUS
+    /* The per-cell kernel reads the copy only in its row prefilter (x radius >= 3). */
+    int status = rows || window.s[0] >= GATHER_ROW_PREFILTER_RADIUS
                      ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
                      : NGRID_OK;
     cl_uint width = k->lane_width;

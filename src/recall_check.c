@@ -1,10 +1,10 @@
 /* The neighborhood grid's recall check, every NGRIDI_CHECK_EVERY steps (up
  * to NGRIDI_CHECK_EVERY_MAX while the scene is still): every exact contact
- * is binned by its lattice distance (the Chebyshev distance of the two
- * particles' cells), on the device with a recall target (completion.c),
- * else for a host sample on a hashed grid of cells 2R wide. The share
- * within distance r is the recall a window of radius r gives, for every r
- * at once. From it the controller picks the radius that meets
+ * is binned by its per-axis lattice offset (between the two particles'
+ * cells), on the device with a recall target (completion.c), else for a
+ * host sample on a hashed grid of cells 2R wide. The share within a window
+ * is the recall it gives, for every window at once (window.c). From it the
+ * controller picks the cheapest window that meets
  * NGRID_PARAM_RECALL_TARGET, re-shapes and re-places the lattice when a
  * fresh placement would do better, hands the window's misses to the exact
  * completion, and runs the exact uniform grid where no window up to
@@ -20,10 +20,11 @@
 
 #include "internal.h"
 
-/* Lattice distances binned up to here; the last bin is "farther". */
-#define DISTANCE_BINS NGRIDI_CHECK_BINS
+/* Lattice offsets binned per axis up to here; the last bin is "farther". */
+#define BINS NGRIDI_CHECK_BINS
+#define HISTOGRAM NGRIDI_CHECK_HISTOGRAM
 
-/* Checks in a row that allow a smaller radius before it is lowered. */
+/* Checks in a row that allow a cheaper window before it is taken. */
 #define CALM_CHECKS 3
 
 /* Motion between checks (99th percentile, in R) past which they come twice
@@ -52,8 +53,9 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->calm = 0;
     c->interval = NGRIDI_CHECK_EVERY;
     c->last_pos_set = 0;
+    c->last_recall_set = 0;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
-        c->last_recall[r] = c->ms_ng[r] = -1.0;
+        c->ms_ng[r] = -1.0;
     c->ms_ug = -1.0;
     ngridi_completion_clear(sim);
     c->ug_timed_at = c->ng_timed_at = sim->steps_done;
@@ -211,17 +213,18 @@ static int touching(const float *p, const float *q, uint32_t dims, double reach,
     return boxes || d2 < reach * reach;
 }
 
-static uint32_t lattice_distance(uint32_t a, uint32_t b, const uint32_t shape[3]) {
+/* The histogram bin of cells a and b's offset (as cl/hash.cl's check). */
+static uint32_t offset_bin(uint32_t a, uint32_t b, const uint32_t shape[3]) {
     uint32_t lx = shape[0], ly = shape[1];
     int64_t d[3] = {(int64_t)(a % lx) - (int64_t)(b % lx),
                     (int64_t)(a / lx % ly) - (int64_t)(b / lx % ly),
                     (int64_t)(a / lx / ly) - (int64_t)(b / lx / ly)};
-    int64_t m = 0;
-    for (int k = 0; k < 3; k++) {
+    uint32_t bin = 0;
+    for (int k = 2; k >= 0; k--) {
         int64_t v = d[k] < 0 ? -d[k] : d[k];
-        if (v > m) m = v;
+        bin = bin * BINS + (uint32_t)(v < BINS - 1 ? v : BINS - 1);
     }
-    return (uint32_t)m;
+    return bin;
 }
 
 /* The sample's exact contacts as (i, j) pairs into pairs[0 .. 2 * *count). */
@@ -276,38 +279,13 @@ static int sample_contacts(const ngrid_sim *sim, const float *pos, const host_gr
     return NGRID_OK;
 }
 
-/* Contacts binned by lattice distance under cell_of (cells by id). */
-static void distance_histogram(const contact_list *l, const uint32_t *cell_of,
-                               const uint32_t shape[3], double hist[DISTANCE_BINS]) {
-    for (int b = 0; b < DISTANCE_BINS; b++)
-        hist[b] = 0.0;
-    for (size_t k = 0; k < l->count; k++) {
-        uint32_t d =
-            lattice_distance(cell_of[l->pairs[2 * k]], cell_of[l->pairs[2 * k + 1]], shape);
-        hist[d < DISTANCE_BINS - 1 ? d : DISTANCE_BINS - 1] += 1.0;
-    }
-}
-
-/* The recall a window of radius r gives (1 with no contacts). */
-static double recall_at(const double hist[DISTANCE_BINS], int r) {
-    double found = 0.0, all = 0.0;
-    for (int b = 0; b < DISTANCE_BINS; b++) {
-        all += hist[b];
-        if (b <= r) found += hist[b];
-    }
-    return all > 0.0 ? found / all : 1.0;
-}
-
-/* The smallest radius whose recall reaches aim by the next check, as the
- * trend since the last check (trend: by radius, < 0 for none) predicts;
- * NGRIDI_MAX_RADIUS + 1 if none. */
-static int radius_needed(const double hist[DISTANCE_BINS], const double *trend, double aim) {
-    for (int r = 1; r <= NGRIDI_MAX_RADIUS; r++) {
-        double now = recall_at(hist, r);
-        double fall = trend && trend[r] > now ? trend[r] - now : 0.0;
-        if (now - fall >= aim) return r;
-    }
-    return NGRIDI_MAX_RADIUS + 1;
+/* The recall table of contacts by per-axis offset under cell_of (cells by id). */
+static void offset_table(const contact_list *l, const uint32_t *cell_of, const uint32_t shape[3],
+                         ngridi_recall_table *out) {
+    double hist[HISTOGRAM] = {0};
+    for (size_t k = 0; k < l->count; k++)
+        hist[offset_bin(cell_of[l->pairs[2 * k]], cell_of[l->pairs[2 * k + 1]], shape)] += 1.0;
+    ngridi_recall_table_fill(hist, out);
 }
 
 static int shape_drifted(const uint32_t want[3], const uint32_t have[3]) {
@@ -391,11 +369,10 @@ static int host_status(ngrid_sim *sim, int status) {
     return status;
 }
 
-/* Hands the contacts beyond the window of radius (the exact check's found
- * triples, sorted by id, both directions of every pair) to the exact
- * completion. */
+/* Hands the contacts outside window (the exact check's found triples,
+ * sorted by id, both directions of every pair) to the exact completion. */
 static int hand_to_completion(ngrid_sim *sim, const uint32_t *found, uint32_t count,
-                              uint32_t radius) {
+                              const int window[3]) {
     uint32_t *owners = malloc(((size_t)count + 1) * sizeof *owners);
     uint32_t *start = malloc(((size_t)count + 2) * sizeof *start);
     uint32_t *partners = malloc(((size_t)count + 1) * sizeof *partners);
@@ -406,7 +383,7 @@ static int hand_to_completion(ngrid_sim *sim, const uint32_t *found, uint32_t co
         uint32_t owner_count = 0, listed = 0;
         for (uint32_t k = 0; k < count; k++) {
             const uint32_t *t = found + 3 * (size_t)k;
-            if (t[2] <= radius) continue;
+            if (ngridi_offset_in_window(t[2], window)) continue;
             if (owner_count == 0 || owners[owner_count - 1] != t[0]) {
                 owners[owner_count] = t[0];
                 start[owner_count++] = listed;
@@ -424,53 +401,61 @@ static int hand_to_completion(ngrid_sim *sim, const uint32_t *found, uint32_t co
 
 /* What the check decided. */
 typedef struct check_choice {
-    int radius;      /* the window from now on */
+    int window[3];   /* the window from now on */
     int fallback;    /* the uniform grid from now on */
     int replace;     /* upload the fresh placement */
     int calm;        /* the next check's ngridi_check.calm */
     double estimate; /* recall of what runs now */
 } check_choice;
 
-static check_choice choose(const ngrid_sim *sim, int valid, const double *current,
-                           const double *fresh) {
+static int same_window(const int a[3], const int b[3]) {
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
+static check_choice choose(const ngrid_sim *sim, int valid, const ngridi_recall_table *current,
+                           const ngridi_recall_table *fresh) {
     const ngridi_check *c = &sim->check;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
-    int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
-    check_choice out = {radius, 0, 0, 0, 1.0};
+    check_choice out = {{sim->window[0], sim->window[1], sim->window[2]}, 0, 0, 0, 1.0};
     if (target <= 0.0) {
         /* A fixed window: the fresh placement only where it sees more. */
-        out.replace = fresh && (!valid || recall_at(fresh, radius) >= recall_at(current, radius));
-        out.estimate = recall_at(out.replace ? fresh : current, radius);
+        out.replace = fresh && (!valid || ngridi_window_recall(fresh, sim->window) >=
+                                              ngridi_window_recall(current, sim->window));
+        out.estimate = ngridi_window_recall(out.replace ? fresh : current, sim->window);
         return out;
     }
     /* Aim above the target, so recall still meets it by the next check. */
     double aim = target + 0.5 * (1.0 - target);
     /* The current lattice keeps drifting as it did; a fresh one starts over. */
-    int need_current = valid ? radius_needed(current, c->last_recall, aim) : NGRIDI_MAX_RADIUS + 1;
-    int need_fresh = fresh ? radius_needed(fresh, NULL, aim) : NGRIDI_MAX_RADIUS + 1;
-    out.replace = fresh && (!valid || need_fresh <= need_current);
-    int need = out.replace ? need_fresh : need_current;
-    if (need > NGRIDI_MAX_RADIUS) {
-        /* No window reaches the aim: the uniform grid completes exactly. */
+    const ngridi_recall_table *trend = c->last_recall_set ? &c->last_recall : NULL;
+    int need_current[3], need_fresh[3];
+    int has_current = valid && ngridi_window_cheapest(current, trend, aim, sim->dims, need_current);
+    int has_fresh = fresh && ngridi_window_cheapest(fresh, NULL, aim, sim->dims, need_fresh);
+    out.replace =
+        fresh && (!valid || (has_fresh && (!has_current || ngridi_window_cells(need_fresh) <=
+                                                               ngridi_window_cells(need_current))));
+    const int *need = out.replace ? need_fresh : need_current;
+    if (!(out.replace ? has_fresh : has_current) || (sim->iparam[NGRID_PARAM_LEAST_COST - 100] &&
+                                                     ngridi_cost_prefers_uniform_grid(sim, need))) {
+        /* No window reaches the aim, or the uniform grid is the cheaper way
+         * to: it completes exactly. */
         out.fallback = 1;
         out.replace = 0;
         return out;
     }
-    if (sim->iparam[NGRID_PARAM_LEAST_COST - 100] && ngridi_cost_prefers_uniform_grid(sim, need)) {
-        out.fallback = 1;
-        out.replace = 0;
-        return out;
-    }
-    /* Raise at once; lower only after CALM_CHECKS in a row allow it. */
-    if (need >= radius || c->fallback || c->calm + 1 >= CALM_CHECKS)
-        out.radius = need;
-    else
+    /* Change at once where the window in use falls short; move to a cheaper
+     * one only after CALM_CHECKS in a row allow it. */
+    const ngridi_recall_table *use = out.replace ? fresh : current;
+    int holds = !out.replace && !c->fallback && ngridi_window_meets(use, trend, sim->window, aim);
+    if (!holds || c->calm + 1 >= CALM_CHECKS)
+        memcpy(out.window, need, sizeof out.window);
+    else if (ngridi_window_cells(need) < ngridi_window_cells(sim->window))
         out.calm = c->calm + 1;
-    out.estimate = recall_at(out.replace ? fresh : current, out.radius);
+    out.estimate = ngridi_window_recall(use, out.window);
     return out;
 }
 
-/* Steps to the next check. A window that holds its radius and the aim
+/* Steps to the next check. A window that holds its shape and the aim
  * with room to spare, in a scene that has moved less than R since the last
  * check (moved: in R, over `steps` steps; < 0 unknown), is checked less and
  * less often, up to NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the
@@ -478,7 +463,7 @@ static check_choice choose(const ngrid_sim *sim, int valid, const double *curren
  * grid, once its first interval is timed, the check only asks whether a
  * window would do again: every NGRIDI_FALLBACK_CHECK_EVERY. */
 static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
-                              int radius_before, double moved, uint64_t steps) {
+                              const int window_before[3], double moved, uint64_t steps) {
     const ngridi_check *c = &sim->check;
     if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
     /* Fast motion halves it: an impact can fall between two checks. The
@@ -488,7 +473,7 @@ static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, in
     if (moved > 0.0 && per_check > FAST_MOTION) return NGRIDI_CHECK_EVERY / 2;
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     double room = target + 0.75 * (1.0 - target);
-    int steady = !was_fallback && !pick->replace && pick->radius == radius_before &&
+    int steady = !was_fallback && !pick->replace && same_window(pick->window, window_before) &&
                  pick->estimate >= room && moved >= 0.0 && moved <= 1.0;
     if (!steady || c->interval < NGRIDI_CHECK_EVERY) return NGRIDI_CHECK_EVERY;
     return c->interval * 2 < NGRIDI_CHECK_EVERY_MAX ? c->interval * 2 : NGRIDI_CHECK_EVERY_MAX;
@@ -510,13 +495,13 @@ static int sample_on_host(ngrid_sim *sim, check_scratch *s) {
 }
 
 /* The check's host side, on the positions read back: the wanted shape;
- * the current lattice's histogram from a sample where the device did not
- * give it (sample_current); and, where it may pay (the first lattice, the
- * shape drifted, or recall below the target), a fresh placement in the
- * wanted shape and its histogram (*fresh_hist = fresh), from a sample. */
+ * the current lattice's recall table from a sample where the device did
+ * not give it (sample_current); and, where it may pay (the first lattice,
+ * the shape drifted, or recall below the target), a fresh placement in the
+ * wanted shape and its table (*fresh_table = fresh), from a sample. */
 static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
-                     double current[DISTANCE_BINS], uint32_t shape[3], double fresh[DISTANCE_BINS],
-                     const double **fresh_hist) {
+                     ngridi_recall_table *current, uint32_t shape[3], ngridi_recall_table *fresh,
+                     const ngridi_recall_table **fresh_table) {
     uint32_t n = sim->particle_count;
     int valid = sim->lattice_valid && !sim->check.fallback;
     ngridi_ng_wanted_shape(sim, s->pos, shape);
@@ -529,14 +514,13 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
             memcpy(&id, &s->records[(size_t)cell * 4 + 3], sizeof id);
             if (id < n) cell_of[id] = cell;
         }
-        if (status == NGRID_OK) distance_histogram(&s->contacts, cell_of, sim->lattice, current);
+        if (status == NGRID_OK) offset_table(&s->contacts, cell_of, sim->lattice, current);
         free(cell_of);
         if (status != NGRID_OK) return status;
     }
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
-    int radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
     if (valid && !shape_drifted(shape, sim->lattice) &&
-        !(target > 0.0 && recall_at(current, radius) < target))
+        !(target > 0.0 && ngridi_window_recall(current, sim->window) < target))
         return NGRID_OK;
     uint64_t cells = (uint64_t)shape[0] * shape[1] * shape[2];
     s->fresh_id_of_cell = malloc((size_t)cells * sizeof(uint32_t));
@@ -549,9 +533,20 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
     for (uint64_t cell = 0; cell < cells; cell++)
         if (s->fresh_id_of_cell[cell] != UINT32_MAX)
             s->fresh_cell_of[s->fresh_id_of_cell[cell]] = (uint32_t)cell;
-    distance_histogram(&s->contacts, s->fresh_cell_of, shape, fresh);
-    *fresh_hist = fresh;
+    offset_table(&s->contacts, s->fresh_cell_of, shape, fresh);
+    *fresh_table = fresh;
     return NGRID_OK;
+}
+
+/* The exact check on the device, into a recall table. */
+static int exact_table(ngrid_sim *sim, const int window[3], ngridi_recall_table *table,
+                       uint32_t **found, uint32_t *found_count) {
+    double *hist = malloc(HISTOGRAM * sizeof *hist);
+    if (!hist) return host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
+    int status = ngridi_exact_contacts(sim, window, hist, found, found_count);
+    if (status == NGRID_OK) ngridi_recall_table_fill(hist, table);
+    free(hist);
+    return status;
 }
 
 int ngridi_check_run(ngrid_sim *sim) {
@@ -562,7 +557,8 @@ int ngridi_check_run(ngrid_sim *sim) {
     check_scratch s;
     memset(&s, 0, sizeof s);
     int valid = sim->lattice_valid && !c->fallback, was_fallback = c->fallback;
-    int radius_before = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+    int window_before[3];
+    memcpy(window_before, sim->window, sizeof window_before);
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
     int status = ngridi_cost_harvest(sim);
     if (status == NGRID_OK) status = read_records(sim, &s);
@@ -571,49 +567,54 @@ int ngridi_check_run(ngrid_sim *sim) {
     /* With a recall target, the lattice in use is checked whole, on the
      * device, and the contacts beyond the window go to the exact completion;
      * without one (the check only re-shapes) a host sample does. */
-    double current[DISTANCE_BINS] = {0}, fresh[DISTANCE_BINS] = {0};
+    ngridi_recall_table *tables = calloc(2, sizeof *tables);
+    ngridi_recall_table *current = tables, *fresh = tables ? tables + 1 : NULL;
+    if (status == NGRID_OK && !tables) status = host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
     uint32_t *found = NULL, found_count = 0;
     int on_device = valid && target > 0.0;
     if (status == NGRID_OK && on_device)
-        status =
-            ngridi_exact_contacts(sim, (uint32_t)radius_before + 1, current, &found, &found_count);
-    const double *fresh_hist = NULL;
+        status = exact_table(sim, window_before, current, &found, &found_count);
+    const ngridi_recall_table *fresh_table = NULL;
     uint32_t shape[3];
     if (status == NGRID_OK)
         status = host_status(
-            sim, host_part(sim, &s, valid && !on_device, current, shape, fresh, &fresh_hist));
+            sim, host_part(sim, &s, valid && !on_device, current, shape, fresh, &fresh_table));
     if (status == NGRID_OK) {
-        check_choice pick = choose(sim, valid, current, fresh_hist);
+        check_choice pick = choose(sim, valid, current, fresh_table);
         if (pick.replace) status = read_velocities(sim, &s);
         if (status == NGRID_OK && pick.replace)
             status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
-        if (status == NGRID_OK) status = ngridi_sim_set_radius(sim, pick.radius);
+        if (status == NGRID_OK) status = ngridi_sim_set_window(sim, pick.window);
         /* With a recall target, what the window misses is completed, until
-         * the next check looks again; a fresh lattice is checked on the device
-         * at once, or its misses would go uncompleted for an interval
-         * (measured: the falling layer's penetration 0.77-1.79 R from run to
-         * run as least cost switched searches, the uniform grid's 0.81). */
+         * the next check looks again. The lists hold what lay outside the
+         * window checked: a fresh lattice, or a window not within that one,
+         * is checked again at once, or its misses would go uncompleted for an
+         * interval (measured: the falling layer's penetration 0.77-1.79 R
+         * from run to run as least cost switched searches, the uniform
+         * grid's 0.81). */
         ngridi_completion_clear(sim);
-        if (status == NGRID_OK && target > 0.0 && !pick.fallback && pick.replace) {
+        int recheck = pick.replace || (found && !ngridi_window_within(window_before, pick.window));
+        if (status == NGRID_OK && target > 0.0 && !pick.fallback && recheck) {
             free(found);
-            status =
-                ngridi_exact_contacts(sim, (uint32_t)pick.radius + 1, fresh, &found, &found_count);
-            if (status == NGRID_OK) pick.estimate = recall_at(fresh, pick.radius);
+            found = NULL;
+            status = exact_table(sim, pick.window, fresh, &found, &found_count);
+            if (status == NGRID_OK) pick.estimate = ngridi_window_recall(fresh, pick.window);
         }
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && found)
-            status = hand_to_completion(sim, found, found_count, (uint32_t)pick.radius);
+            status = hand_to_completion(sim, found, found_count, pick.window);
         if (status == NGRID_OK) {
             c->interval =
-                next_interval(sim, &pick, was_fallback, radius_before, moved, steps_since);
+                next_interval(sim, &pick, was_fallback, window_before, moved, steps_since);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
             c->estimate = pick.estimate;
-            const double *kept = pick.replace ? fresh : (valid ? current : NULL);
-            for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
-                c->last_recall[r] = kept && !pick.fallback ? recall_at(kept, r) : -1.0;
+            const ngridi_recall_table *kept = pick.replace ? fresh : (valid ? current : NULL);
+            c->last_recall_set = kept && !pick.fallback;
+            if (c->last_recall_set) c->last_recall = *kept;
         }
     }
     free(found);
+    free(tables);
     scratch_free(&s);
     c->next_step = sim->steps_done + c->interval;
     c->ms = now_ms() - start;

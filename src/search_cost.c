@@ -1,9 +1,8 @@
 /* What each search costs on this device, for NGRID_PARAM_LEAST_COST: the
  * step before each recall check has its organize and gather timed on the
  * device (sim.c keeps the events), and the check books the time under the
- * uniform grid or the window's radius; from those the check asks whether
+ * uniform grid or the window's largest radius; from those the check asks whether
  * the uniform grid is the cheaper way to meet the recall target. */
-#include <math.h>
 #include <stdlib.h>
 
 #include "internal.h"
@@ -36,30 +35,35 @@ int ngridi_cost_harvest(ngrid_sim *sim) {
     if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
         c->ms_ug = blend(c->ms_ug, ms);
         c->ug_timed_at = sim->steps_done;
-    } else if (c->timed_radius >= 1 && c->timed_radius <= NGRIDI_MAX_RADIUS) {
-        c->ms_ng[c->timed_radius] = blend(c->ms_ng[c->timed_radius], ms);
+    } else {
+        int slot = ngridi_window_largest(c->timed_window);
+        double cells = ngridi_window_cells(c->timed_window);
+        /* Another window of the same largest radius: scaled to this one's cells. */
+        double before = c->ms_ng[slot] < 0.0 ? -1.0 : c->ms_ng[slot] * cells / c->ms_ng_cells[slot];
+        c->ms_ng[slot] = blend(before, ms);
+        c->ms_ng_cells[slot] = cells;
         c->ng_timed_at = sim->steps_done;
     }
     return NGRID_OK;
 }
 
-/* The window's search ms at radius r: the nearest timed radius's, scaled by
- * window cells (the sort's share does not grow, so this errs dear); < 0 if
- * no radius was timed. */
-static double window_cost(const ngridi_check *c, uint32_t dims, int r) {
-    int near = -1;
+/* The search ms of window w: that of the timed window nearest in largest
+ * radius, scaled by window cells (the sort's share does not grow, so this
+ * errs dear); < 0 if no window was timed. */
+static double window_cost(const ngridi_check *c, const int w[3]) {
+    int near = -1, r = ngridi_window_largest(w);
     for (int t = 1; t <= NGRIDI_MAX_RADIUS; t++)
         if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
     if (near < 0) return -1.0;
-    return c->ms_ng[near] * pow((2.0 * r + 1.0) / (2.0 * near + 1.0), (double)dims);
+    return c->ms_ng[near] * ngridi_window_cells(w) / c->ms_ng_cells[near];
 }
 
-/* Whether the uniform grid should run instead of the window of radius
- * need, which meets the aim: when timed cheaper, and for one interval in
- * EXPLORE_STEPS, whichever is dearer, to keep both timings current. */
-int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, int need) {
+/* Whether the uniform grid should run instead of the window need, which
+ * meets the aim: when timed cheaper, and for one interval in EXPLORE_STEPS,
+ * whichever is dearer, to keep both timings current. */
+int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, const int need[3]) {
     const ngridi_check *c = &sim->check;
-    double window = window_cost(c, sim->dims, need), grid = c->ms_ug;
+    double window = window_cost(c, need), grid = c->ms_ug;
     if (window < 0.0) return 0; /* time the window first */
     if (grid < 0.0) return 1;
     int cheaper = c->fallback ? window >= COST_MARGIN * grid : grid < COST_MARGIN * window;

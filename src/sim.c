@@ -144,9 +144,10 @@ static int create_buffers(ngrid_sim *sim) {
 }
 
 /* Resolves the kernel variant the parameters iparam call for. */
-static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const ngridi_kernels **out) {
+static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                          const ngridi_kernels **out) {
     char options[NGRIDI_OPTIONS_CAP];
-    ngridi_ng_build_options(sim, iparam, options, sizeof options);
+    ngridi_ng_build_options(sim, iparam, window, options, sizeof options);
     return ngridi_program_get(sim->ctx, options, ngridi_lane_width(sim->ctx, iparam), out);
 }
 
@@ -172,8 +173,9 @@ int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
     ngridi_lattice_shape(particle_count, dims, sim->lattice);
     sim->cells = sim->lattice[0] * sim->lattice[1] * sim->lattice[2];
     sim->cell_capacity = ngridi_lattice_capacity(particle_count, dims);
+    ngridi_window_of_radius((int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100], dims, sim->window);
     int status = create_buffers(sim);
-    if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, &sim->kernels);
+    if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, sim->window, &sim->kernels);
     if (status == NGRID_OK) status = load_scene(sim, NGRID_SCENE_PAPER, 0, 0);
     if (status != NGRID_OK) {
         ngrid_sim_destroy(sim);
@@ -229,8 +231,13 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     int64_t next[NGRIDI_IPARAMS];
     memcpy(next, sim->iparam, sizeof next);
     next[param - 100] = value;
+    /* Setting NG_RADIUS sets the symmetric window (until a recall target's
+     * check picks another). */
+    int window[3];
+    memcpy(window, sim->window, sizeof window);
+    if (param == NGRID_PARAM_NG_RADIUS) ngridi_window_of_radius((int)value, sim->dims, window);
     const ngridi_kernels *kernels;
-    status = select_kernels(sim, next, &kernels);
+    status = select_kernels(sim, next, window, &kernels);
     if (status != NGRID_OK) return status;
     int64_t previous = sim->iparam[param - 100];
     /* The incremental passes trust the flags only the incremental variant
@@ -242,6 +249,7 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     }
     if (param == NGRID_PARAM_INTEGRATOR && value != previous) sim->verlet_started = 0;
     memcpy(sim->iparam, next, sizeof next);
+    memcpy(sim->window, window, sizeof window);
     sim->kernels = kernels;
     /* What the checks decided holds for the search they watched. */
     if ((param == NGRID_PARAM_METHOD || param == NGRID_PARAM_LATTICE) && value != previous) {
@@ -252,15 +260,16 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     return NGRID_OK;
 }
 
-int ngridi_sim_set_radius(ngrid_sim *sim, int radius) {
-    if (radius == sim->iparam[NGRID_PARAM_NG_RADIUS - 100]) return NGRID_OK;
+int ngridi_sim_set_window(ngrid_sim *sim, const int window[3]) {
+    if (!memcmp(window, sim->window, sizeof sim->window)) return NGRID_OK;
     int64_t next[NGRIDI_IPARAMS];
     memcpy(next, sim->iparam, sizeof next);
-    next[NGRID_PARAM_NG_RADIUS - 100] = radius;
+    next[NGRID_PARAM_NG_RADIUS - 100] = ngridi_window_largest(window);
     const ngridi_kernels *kernels;
-    int status = select_kernels(sim, next, &kernels);
+    int status = select_kernels(sim, next, window, &kernels);
     if (status != NGRID_OK) return status;
     memcpy(sim->iparam, next, sizeof next);
+    memcpy(sim->window, window, sizeof sim->window);
     sim->kernels = kernels;
     return NGRID_OK;
 }
@@ -272,15 +281,21 @@ int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value) {
                                param == NGRID_PARAM_PARTICLE_RADIUS))
         status = check_box_and_radius(sim, param, value);
     if (status != NGRID_OK) return status;
-    /* A term switched on or off selects another kernel variant. */
+    /* A term switched on or off selects another kernel variant; without a
+     * recall target the window is NG_RADIUS's, symmetric. */
     double previous = sim->fparam[param - 200];
     sim->fparam[param - 200] = value;
+    int window[3];
+    memcpy(window, sim->window, sizeof window);
+    if (param == NGRID_PARAM_RECALL_TARGET && value <= 0.0)
+        ngridi_window_of_radius((int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100], sim->dims, window);
     const ngridi_kernels *kernels;
-    status = select_kernels(sim, sim->iparam, &kernels);
+    status = select_kernels(sim, sim->iparam, window, &kernels);
     if (status != NGRID_OK) {
         sim->fparam[param - 200] = previous;
         return status;
     }
+    memcpy(sim->window, window, sizeof window);
     sim->kernels = kernels;
     if (param == NGRID_PARAM_RECALL_TARGET && value != previous) {
         sim->check.next_step = sim->steps_done;
@@ -493,7 +508,7 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
         if (sim->check.timing) {
             ngridi_check_release(sim);
             sim->check.timed_method = ngridi_search_method(sim);
-            sim->check.timed_radius = (int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100];
+            memcpy(sim->check.timed_window, sim->window, sizeof sim->window);
         }
         int status = ngridi_method_search(sim, method);
         sim->check.timing = 0;
@@ -574,6 +589,14 @@ int ngrid_sim_lattice_shape(const ngrid_sim *sim, uint32_t shape[3]) {
     NGRID_SIM_CHECK(sim);
     NGRIDI_FAIL_IF(sim->ctx, !shape, NGRID_ERR_INVALID_ARG, "lattice_shape: shape is NULL");
     memcpy(shape, sim->lattice, 3 * sizeof(uint32_t));
+    return NGRID_OK;
+}
+
+int ngrid_sim_window_radius(const ngrid_sim *sim, uint32_t radius[3]) {
+    NGRID_SIM_CHECK(sim);
+    NGRIDI_FAIL_IF(sim->ctx, !radius, NGRID_ERR_INVALID_ARG, "window_radius: radius is NULL");
+    for (int a = 0; a < 3; a++)
+        radius[a] = (uint32_t)sim->window[a];
     return NGRID_OK;
 }
 

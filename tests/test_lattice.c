@@ -142,8 +142,14 @@ void ngt_lattice_set_positions(ngt_lattice *l, const float *pos) {
 }
 
 void ngt_window_walk(const ngt_lattice *l, uint32_t r, ngt_window_visit visit, void *ctx) {
+    const int window[3] = {(int)r, (int)r, l->dims == 3 ? (int)r : 0};
+    ngt_window_walk_box(l, window, visit, ctx);
+}
+
+void ngt_window_walk_box(const ngt_lattice *l, const int window[3], ngt_window_visit visit,
+                         void *ctx) {
     const int Lx = (int)l->shape[0], Ly = (int)l->shape[1], Lz = (int)l->shape[2];
-    const int ri = (int)r, rz = l->dims == 3 ? ri : 0;
+    const int rx = window[0], ry = window[1], rz = window[2];
     for (int z = 0; z < Lz; z++) {
         for (int y = 0; y < Ly; y++) {
             for (int x = 0; x < Lx; x++) {
@@ -153,10 +159,10 @@ void ngt_window_walk(const ngt_lattice *l, uint32_t r, ngt_window_visit visit, v
                 for (int dz = -rz; dz <= rz; dz++) {
                     int zz = z + dz;
                     if (zz < 0 || zz >= Lz) continue;
-                    for (int dy = -ri; dy <= ri; dy++) {
+                    for (int dy = -ry; dy <= ry; dy++) {
                         int yy = y + dy;
                         if (yy < 0 || yy >= Ly) continue;
-                        for (int dx = -ri; dx <= ri; dx++) {
+                        for (int dx = -rx; dx <= rx; dx++) {
                             int xx = x + dx;
                             if (xx < 0 || xx >= Lx) continue;
                             uint32_t o = (uint32_t)(xx + Lx * (yy + Ly * zz));
@@ -184,9 +190,15 @@ static void count_visit(void *ctx, uint32_t id, uint32_t other, const float *a, 
 }
 
 void ngt_window_counts(const ngt_lattice *l, uint32_t r, float radius, uint32_t *counts) {
+    const int window[3] = {(int)r, (int)r, l->dims == 3 ? (int)r : 0};
+    ngt_window_counts_box(l, window, radius, counts);
+}
+
+void ngt_window_counts_box(const ngt_lattice *l, const int window[3], float radius,
+                           uint32_t *counts) {
     count_walk w = {counts, l->dims, 2.0f * radius};
     memset(counts, 0, sizeof(uint32_t) * l->n);
-    ngt_window_walk(l, r, count_visit, &w);
+    ngt_window_walk_box(l, window, count_visit, &w);
 }
 
 typedef struct cand_walk {

@@ -49,10 +49,15 @@ void ngt_check_sorted(const ngt_lattice *l, const float *pos, const char *what);
 typedef void (*ngt_window_visit)(void *ctx, uint32_t id, uint32_t other, const float *a,
                                  const float *b);
 void ngt_window_walk(const ngt_lattice *l, uint32_t r, ngt_window_visit visit, void *ctx);
+/* The same over a window of radius window[a] along axis a (z 0 in 2D). */
+void ngt_window_walk_box(const ngt_lattice *l, const int window[3], ngt_window_visit visit,
+                         void *ctx);
 
 /* Contacts per id that the window of radius r finds on the lattice, computed
  * as the device does (ngt_contact). counts has n entries. */
 void ngt_window_counts(const ngt_lattice *l, uint32_t r, float radius, uint32_t *counts);
+void ngt_window_counts_box(const ngt_lattice *l, const int window[3], float radius,
+                           uint32_t *counts);
 
 /* The candidate lists of the window, as ngridi_reference_step takes them:
  * *start gets n+1 offsets, *cand the ids (both malloc'ed, free them). */

@@ -271,21 +271,25 @@ static void test_fallback_and_fixed_radius(void **state) {
 }
 
 /* The recall check's exact contacts on the device (the uniform grid over a
- * copy, beside the lattice): the count by lattice distance and the list of
- * those at the edge or beyond equal a brute force over the lattice read
- * back, pair by pair; and the lattice is left as it was. */
+ * copy, beside the lattice): the count by per-axis lattice offset and the
+ * list of those outside an uneven window equal a brute force over the
+ * lattice read back, pair by pair; and the lattice is left as it was. */
 static void test_exact_check_equals_brute(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
-    const uint32_t n = 3000, edge = 3;
+    const uint32_t n = 3000;
+    const int window[3] = {3, 2, 3};
     ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 1));
     float *pos = ngt_alloc(sizeof(float) * n * 3);
     ngt_random_state(17, n, 3, -0.3f, 0.3f, 0.0f, pos, NULL); /* ~2 contacts each */
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
     ngt_lattice l = ngt_read_lattice(ctx, sim);
-    double hist[NGRIDI_CHECK_BINS];
+    double *hist = ngt_alloc(sizeof(double) * NGRIDI_CHECK_HISTOGRAM);
+    double *want = ngt_alloc(sizeof(double) * NGRIDI_CHECK_HISTOGRAM);
+    for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
+        want[b] = 0.0;
     uint32_t *found = NULL, count = 0;
-    NGT_OK(ctx, ngridi_exact_contacts(sim, edge, hist, &found, &count));
+    NGT_OK(ctx, ngridi_exact_contacts(sim, window, hist, &found, &count));
     assert_true(count != UINT32_MAX && found != NULL); /* within the list's capacity */
     ngt_lattice after = ngt_read_lattice(ctx, sim);
     assert_memory_equal(after.pos4, l.pos4, sizeof(float) * 4 * l.cells);
@@ -293,8 +297,7 @@ static void test_exact_check_equals_brute(void **state) {
     uint32_t *cell_of = ngt_alloc(sizeof(uint32_t) * n);
     for (uint32_t c = 0; c < l.cells; c++)
         if (ngt_cell_id(&l, c) < n) cell_of[ngt_cell_id(&l, c)] = c;
-    double want[NGRIDI_CHECK_BINS] = {0};
-    uint32_t listed = 0, lx = l.shape[0], ly = l.shape[1];
+    uint32_t listed = 0, inside = 0, lx = l.shape[0], ly = l.shape[1];
     float two_r = 2.0f / 64.0f;
     for (uint32_t i = 0; i < n; i++)
         for (uint32_t j = 0; j < n; j++) {
@@ -304,20 +307,28 @@ static void test_exact_check_equals_brute(void **state) {
             int dx = abs((int)(a % lx) - (int)(b % lx));
             int dy = abs((int)(a / lx % ly) - (int)(b / lx % ly));
             int dz = abs((int)(a / (lx * ly)) - (int)(b / (lx * ly)));
-            uint32_t d = (uint32_t)(dx > dy ? (dx > dz ? dx : dz) : (dy > dz ? dy : dz));
-            want[d < NGRIDI_CHECK_BINS - 1 ? d : NGRIDI_CHECK_BINS - 1] += 1.0;
-            if (d < edge) continue;
+            const int last = NGRIDI_CHECK_BINS - 1;
+            int bx = dx < last ? dx : last, by = dy < last ? dy : last, bz = dz < last ? dz : last;
+            want[bx + NGRIDI_CHECK_BINS * (by + NGRIDI_CHECK_BINS * bz)] += 1.0;
+            if (dx <= window[0] && dy <= window[1] && dz <= window[2]) {
+                inside++;
+                continue;
+            }
             /* Sorted by (id, other): i, j in loop order. */
             assert_true(listed < count);
             assert_int_equal(found[3 * listed], i);
             assert_int_equal(found[3 * listed + 1], j);
-            assert_int_equal(found[3 * listed + 2], d);
+            assert_int_equal(found[3 * listed + 2],
+                             (uint32_t)dx | (uint32_t)dy << 8 | (uint32_t)dz << 16);
+            assert_false(ngridi_offset_in_window(found[3 * listed + 2], window));
             listed++;
         }
     assert_int_equal(listed, count);
-    assert_true(count > 100 && want[1] > 100.0); /* both sides of the edge were tested */
-    for (int b = 0; b < NGRIDI_CHECK_BINS; b++)
+    assert_true(count > 100 && inside > 100); /* both sides of the window were tested */
+    for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
         assert_true(hist[b] == want[b]);
+    free(hist);
+    free(want);
     free(found);
     free(cell_of);
     free(pos);

@@ -178,10 +178,11 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_PARAM_COLLIDER_RADIUS 216
 #define NGRID_PARAM_MAX_SPEED 217 /* speed clamp per step; 0 = off */
 /* The neighborhood grid keeps its estimated contact recall at or above this
- * (default 0.99): it raises and lowers NG_RADIUS (which then reads back the
- * radius in use), re-shapes the lattice, and where no window up to r = 8
- * reaches it, runs the exact uniform grid instead until one does. 0: the
- * fixed NG_RADIUS of the first release. */
+ * (default 0.99): it picks the window's radius per lattice axis
+ * (ngrid_sim_window_radius; NG_RADIUS then reads back the largest),
+ * re-shapes the lattice, and where no window up to 8 per axis reaches it,
+ * runs the exact uniform grid instead until one does. 0: the fixed,
+ * symmetric NG_RADIUS of the first release. */
 #define NGRID_PARAM_RECALL_TARGET 218
 /* With a recall target, 1 (default): the exact uniform grid also runs where
  * it was timed cheaper on this device than the window that meets the target
@@ -279,6 +280,12 @@ NGRID_API int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value);
 /* The neighborhood grid's lattice in use: cells per axis (z is 1 in 2D).
  * Errors: INVALID_ARG (NULL). */
 NGRID_API int ngrid_sim_lattice_shape(const ngrid_sim *sim, uint32_t shape[3]);
+
+/* The neighborhood grid's window in use: its radius in cells along each
+ * lattice axis (z is 0 in 2D). NGRID_PARAM_NG_RADIUS r gives r on every
+ * axis; with a recall target the checks pick the cheapest window that meets
+ * it, and NG_RADIUS reads its largest radius. Errors: INVALID_ARG (NULL). */
+NGRID_API int ngrid_sim_window_radius(const ngrid_sim *sim, uint32_t radius[3]);
 
 #ifdef __cplusplus
 }

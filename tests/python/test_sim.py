@@ -94,6 +94,9 @@ def test_step_phases_counts_metrics(sim):
     assert sim.phase_ms("RECALL_ESTIMATE") >= 0.0
     shape = sim.lattice_shape()
     assert len(shape) == 3 and shape[0] * shape[1] * shape[2] >= N
+    # The window in use: a radius per axis, the largest NG_RADIUS.
+    window = sim.window_radius()
+    assert len(window) == 3 and min(window) >= 1 and max(window) == sim.get("NG_RADIUS")
     assert sim.measure("NONFINITE") == 0.0
     after_pos, after_vel = sim.read_state()
     assert np.array_equal(before_pos, after_pos), "measure changes nothing"
@@ -110,6 +113,7 @@ def test_lattice_2d(ctx):
     with ctx.simulation(N, 2) as sim:
         sim.step(1)
         assert sim.lattice_shape()[2] == 1
+        assert sim.window_radius()[2] == 0
 
 
 def test_deterministic(ctx):

@@ -67,6 +67,7 @@ PROTOTYPES = {
     "ngrid_sim_phase_ms": (_c_int, [SIM_P, _c_int, _dbl_p]),
     "ngrid_sim_measure": (_c_int, [SIM_P, _c_int, _dbl_p]),
     "ngrid_sim_lattice_shape": (_c_int, [SIM_P, _u32_p]),
+    "ngrid_sim_window_radius": (_c_int, [SIM_P, _u32_p]),
 }
 
 _LIB: Optional[ctypes.CDLL] = None

@@ -496,6 +496,14 @@ class Simulation:
                     "ngrid_sim_lattice_shape")
         return (int(out[0]), int(out[1]), int(out[2]))
 
+    def window_radius(self) -> Tuple[int, int, int]:
+        """The neighborhood grid's window in use: its radius in cells along
+        each lattice axis, (x, y, z) (z is 0 in 2D)."""
+        out = (ctypes.c_uint32 * 3)()
+        self._check(_loader.lib().ngrid_sim_window_radius(self._live(), out),
+                    "ngrid_sim_window_radius")
+        return (int(out[0]), int(out[1]), int(out[2]))
+
 
 def _read_only(buf: Optional[np.ndarray]) -> Optional[np.ndarray]:
     if buf is None:
