@@ -106,11 +106,22 @@ def check_run_long(row, where):
     if exact:
         check(rmin == 1.0 and rmean == 1.0 and float(row["contact_recall"]) == 1.0,
               f"{where}: an exact method's recall {rmin} / {rmean} / {row['contact_recall']}")
-        for col in ("radius_cells", "radius_chosen", "fallback_steps", "recall_target", "lattice"):
+        for col in ("radius_cells", "radius_chosen", "fallback_steps", "recall_target", "lattice",
+                    "window_chosen"):
             check(row[col] == "-", f"{where}: {col} '{row[col]}' without a lattice")
     else:
         check(1 <= int(row["radius_chosen"]) <= 8, f"{where}: radius_chosen {row['radius_chosen']}")
         check(row["lattice"] in ("auto", "cubic", ""), f"{where}: lattice {row['lattice']}")
+        check_window(row["window_chosen"], int(row["radius_chosen"]), int(row["dims"]), where)
+
+
+def check_window(text, largest, dims, where):
+    """A window field: XxYxZ, each 0..8, the largest NG_RADIUS, z 0 exactly in 2D."""
+    parts = text.split("x")
+    check(len(parts) == 3 and all(p.isdigit() for p in parts), f"{where}: window '{text}'")
+    radius = [int(p) for p in parts]
+    check(max(radius) == largest and (radius[2] == 0) == (dims == 2),
+          f"{where}: window {text} against the radius {largest} in {dims}D")
 
 
 def test_sweep_columns():
@@ -166,6 +177,9 @@ def test_track():
         if row["method"] == "ug":
             check(row["recall"] in ("", "1"), f"{where}: the exact method's recall {row['recall']}")
             check(row["radius"] == "-", f"{where}: radius '{row['radius']}' without a lattice")
+            check(row["window"] == "-", f"{where}: window '{row['window']}' without a lattice")
+        else:
+            check_window(row["window"], int(row["radius"]), int(row["dims"]), where)
 
 
 def test_sampling_untimed():

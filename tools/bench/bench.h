@@ -46,6 +46,9 @@ void bench_lattice_field(bench_csv *w, int method, const bench_metric *m, int di
  * unavailable. */
 void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lattice);
 
+/* The window's field: its radius per axis as XxYxZ, '-' without a lattice. */
+void bench_window_field(bench_csv *w, int method, const bench_window *window);
+
 /* A metric's field: its value, or empty when unavailable. */
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits);
 

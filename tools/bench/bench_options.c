@@ -568,7 +568,8 @@ void bench_print_help(void) {
         "  box_half (b), scene_fill (the scene's bounding box over the box, by volume, at the\n"
         "  start), ke_timed_start,ke_timed_end (kinetic energy at the timed window's ends:\n"
         "  is it moving?), ms_sample (mean wall ms of one sample: what the exact comparison\n"
-        "  costs, kept out of ms_step_*).\n"
+        "  costs, kept out of ms_step_*), window_chosen (the window's radius per lattice\n"
+        "  axis at the end, XxYxZ; radius_chosen is the largest).\n"
         "\n"
         "pareto options:\n"
         "  --particles N       particle count (default %u)\n"
@@ -588,7 +589,8 @@ void bench_print_help(void) {
         "  integrator,box, then step,recall,penetration,kinetic_energy,ms_step (mean wall\n"
         "  ms per step, each drained, since the previous sample; empty at step 0),\n"
         "  recall_estimate (the library's own, empty before its first check),radius (in\n"
-        "  use),fallback_steps,recall_target,lattice.\n"
+        "  use: the window's largest),fallback_steps,recall_target,lattice,window (the\n"
+        "  window's radius per axis, XxYxZ).\n"
         "\n",
         DEFAULT_PARETO_PARTICLES, DEFAULT_TRACK_PARTICLES);
     printf("skip options:\n"

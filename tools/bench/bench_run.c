@@ -235,6 +235,11 @@ int bench_lattice_now(bench_session *s, ngrid_sim *sim, int method, bench_metric
     return status;
 }
 
+void bench_window_now(ngrid_sim *sim, int method, bench_window *out) {
+    out->status = bench_method_has_lattice(method) ? ngrid_sim_window_radius(sim, out->radius)
+                                                   : NGRID_ERR_STATE;
+}
+
 int bench_settings_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *target,
                        bench_metric *lattice, char *what, size_t cap) {
     int64_t shape = 0;
@@ -400,6 +405,7 @@ static int finish_row(struct run *r, struct progress_state *ps, bench_result *ou
     out->ms_sample = ps->sampler.taken ? ps->sampler.ms_sum / ps->sampler.taken : 0.0;
     status = bench_lattice_now(r->s, r->sim, r->cfg->method, &out->radius_chosen,
                                &out->fallback_steps, r->what, sizeof(r->what));
+    bench_window_now(r->sim, r->cfg->method, &out->window_chosen);
     if (status == NGRID_OK)
         status = bench_settings_now(r->s, r->sim, r->cfg->method, &out->recall_target,
                                     &out->lattice, r->what, sizeof(r->what));
@@ -474,6 +480,7 @@ static void result_init(bench_result *out) {
     out->energy_drift = out->max_penetration = none;
     out->recall_min = out->recall_mean = out->penetration_max = out->force_error_mean = none;
     out->radius_chosen = out->fallback_steps = out->recall_target = out->lattice = none;
+    out->window_chosen.status = NGRID_ERR_STATE;
     out->scene_fill = out->ke_start = out->ke_end = none;
 }
 

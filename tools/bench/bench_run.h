@@ -60,6 +60,7 @@ typedef struct bench_result {
      * the recall target and lattice shape in use (read back). */
     int64_t radius_start;
     bench_metric radius_chosen, fallback_steps, recall_target, lattice;
+    bench_window window_chosen;    /* the window's radius per axis after the last step */
     double box_half;               /* the box is [-box_half, box_half] per axis */
     bench_metric scene_fill;       /* the scene's bounding box / the box, by volume, at the start */
     bench_metric ke_start, ke_end; /* kinetic energy at the timed window's ends */
@@ -95,6 +96,10 @@ int bench_sim_open(bench_session *s, const bench_config *cfg, ngrid_sim **out, c
  * INVALID_ARG (said once). Returns an NGRID status, naming a failure in what. */
 int bench_lattice_now(bench_session *s, ngrid_sim *sim, int method, bench_metric *radius,
                       bench_metric *fallback, char *what, size_t cap);
+
+/* The window sim has now (ngrid_sim_window_radius); status STATE without a
+ * lattice. */
+void bench_window_now(ngrid_sim *sim, int method, bench_window *out);
 
 /* The recall target and lattice shape sim has now (read back: the library's
  * defaults where the row set none); status STATE without a lattice, and as

@@ -14,6 +14,13 @@ typedef struct bench_metric {
     double value;
 } bench_metric;
 
+/* The neighborhood grid's window: radius per lattice axis when status is
+ * NGRID_OK. */
+typedef struct bench_window {
+    int status;
+    uint32_t radius[3];
+} bench_window;
+
 /* A metric's status as a row sees it: UNSUPPORTED is not an error (the field
  * stays empty, said once per column and reason); any other failure is, and
  * names itself in what[cap]. Returns NGRID_OK or that failure. */

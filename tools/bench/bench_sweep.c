@@ -4,6 +4,7 @@
 
 #include "scene_box.h"
 
+#include <stdio.h>
 #include <string.h>
 
 const char bench_sweep_columns[] =
@@ -25,7 +26,7 @@ static const char table1_columns[] =
 const char bench_run_long_columns[] =
     ",recall_min,recall_mean,penetration_max,force_error_mean,samples,box,radius_chosen,"
     "fallback_steps,recall_target,lattice,warmup,tail,sample_every,box_half,scene_fill,"
-    "ke_timed_start,ke_timed_end,ms_sample";
+    "ke_timed_start,ke_timed_end,ms_sample,window_chosen";
 
 void bench_metric_field(bench_csv *w, const bench_metric *m, int digits) {
     if (m->status == NGRID_OK)
@@ -50,6 +51,19 @@ void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lat
         bench_csv_empty(w);
 }
 
+void bench_window_field(bench_csv *w, int method, const bench_window *window) {
+    char text[48];
+    if (!bench_method_has_lattice(method)) {
+        bench_csv_token(w, "-");
+    } else if (window->status == NGRID_OK) {
+        snprintf(text, sizeof text, "%ux%ux%u", (unsigned)window->radius[0],
+                 (unsigned)window->radius[1], (unsigned)window->radius[2]);
+        bench_csv_token(w, text);
+    } else {
+        bench_csv_empty(w);
+    }
+}
+
 void bench_run_long_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
     bench_csv *w = &s->csv;
     bench_metric_field(w, &res->recall_min, BENCH_ERROR_DIGITS);
@@ -70,6 +84,7 @@ void bench_run_long_fields(bench_session *s, const bench_config *cfg, const benc
     bench_metric_field(w, &res->ke_start, BENCH_DIGITS);
     bench_metric_field(w, &res->ke_end, BENCH_DIGITS);
     bench_csv_real(w, res->ms_sample, BENCH_DIGITS);
+    bench_window_field(w, cfg->method, &res->window_chosen);
 }
 
 void bench_identity_fields(bench_session *s, const bench_config *cfg, int64_t radius_start) {

@@ -11,7 +11,7 @@
 static const char track_columns[] =
     "format_version,lib_version,device,scene,dims,method,particles,radius_cells,sort,passes,"
     "integrator,box,step,recall,penetration,kinetic_energy,ms_step,recall_estimate,radius,"
-    "fallback_steps,recall_target,lattice";
+    "fallback_steps,recall_target,lattice,window";
 
 struct track_run {
     bench_session *s;
@@ -66,6 +66,9 @@ static int sample_row(struct track_run *t, int step, double ms_step) {
     bench_lattice_field(w, t->cfg->method, &fallback, BENCH_DIGITS);
     bench_lattice_field(w, t->cfg->method, &target, BENCH_DIGITS);
     bench_lattice_shape_field(w, t->cfg->method, &lattice);
+    bench_window window;
+    bench_window_now(t->sim, t->cfg->method, &window);
+    bench_window_field(w, t->cfg->method, &window);
     bench_csv_end_row(w);
     t->s->rows_written++;
     return NGRID_OK;
