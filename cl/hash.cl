@@ -195,7 +195,7 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
 
 /* The neighborhood grid's recall check (src/completion.c), on records the
  * uniform grid has put in cell order: every exact contact of every
- * particle, binned by its per-axis lattice offset (|dx|, |dy|, |dz| in
+ * pair of particles, both ways, binned by its per-axis lattice offset (|dx|, |dy|, |dz| in
  * cells between the two particles' lattice cells: cell_of, by id; lattice
  * lx x ly x ...), NG_CHECK_BINS bins per axis, the last holding the farther
  * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)); and those outside the
@@ -226,9 +226,9 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
             uint row = grid_index((int4)(0, y, z, 0), G);
+            /* Each pair once, from its lower record: the test is symmetric. */
             uint end = cell_first[row + (uint)x1 + 1u];
-            for (uint j = cell_first[row + (uint)x0]; j < end; j++) {
-                if (j == i) continue;
+            for (uint j = max(cell_first[row + (uint)x0], i + 1u); j < end; j++) {
                 float4 q = pos[j];
                 float4 rel_pos = dims_mask(q - p), n;
                 float dist;
@@ -237,16 +237,21 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
                 uint at = cell_of[other];
                 int dx = abs((int)(at % lx) - ox), dy = abs((int)((at / lx) % ly) - oy);
                 int dz = abs((int)(at / (lx * ly)) - oz);
-                atomic_inc(
-                    &hist[offset_bin(dx) +
-                          NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))]);
+                atomic_add(&hist[offset_bin(dx) +
+                                 NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))],
+                           2u);
                 if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
-                uint slot = atomic_inc(found_count);
-                if (slot < capacity) {
+                /* Listed both ways: each owner completes its own impulse. */
+                uint slot = atomic_add(found_count, 2u);
+                uint offset =
+                    (uint)min(dx, 255) | (uint)min(dy, 255) << 8 | (uint)min(dz, 255) << 16;
+                if (slot + 1u < capacity) {
                     found[3 * slot] = id;
                     found[3 * slot + 1] = other;
-                    found[3 * slot + 2] =
-                        (uint)min(dx, 255) | (uint)min(dy, 255) << 8 | (uint)min(dz, 255) << 16;
+                    found[3 * slot + 2] = offset;
+                    found[3 * slot + 3] = other;
+                    found[3 * slot + 4] = id;
+                    found[3 * slot + 5] = offset;
                 }
             }
         }

@@ -170,6 +170,7 @@ typedef struct ngridi_check {
     uint64_t rng;            /* picks the sampled particles */
     double estimate;         /* recall of the search in use at the last check; < 0: none yet */
     double ms;               /* wall time of the last check */
+    double ms_on_window;     /* of the checks of a window (blended); < 0: none yet */
     uint64_t fallback_steps; /* steps run on the uniform grid since the state was set */
     int fallback;            /* the uniform grid runs until a window reaches the target */
     int calm;                /* checks in a row that allowed a smaller radius */
@@ -344,7 +345,8 @@ int ngridi_window_largest(const int window[3]);
 #define NGRIDI_CHECK_EVERY 10          /* steps between checks */
 #define NGRIDI_CHECK_EVERY_MAX 40      /* a steady window's longest interval (recall_check.c) */
 #define NGRIDI_FALLBACK_CHECK_EVERY 50 /* on the uniform grid, which has no recall to guard */
-#define NGRIDI_CHECK_SAMPLES 4096      /* particles whose exact contacts a check finds */
+#define NGRIDI_FALLBACK_CHECK_EVERY_MAX 200 /* doubled up to here while the fallback holds */
+#define NGRIDI_CHECK_SAMPLES 4096           /* particles whose exact contacts a check finds */
 
 /* Whether checks run: the neighborhood grid with LATTICE_AUTO or a recall target. */
 int ngridi_check_enabled(const ngrid_sim *sim);

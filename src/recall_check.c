@@ -56,7 +56,7 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->last_recall_set = 0;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
         c->ms_ng[r] = -1.0;
-    c->ms_ug = -1.0;
+    c->ms_ug = c->ms_on_window = -1.0;
     ngridi_completion_clear(sim);
     c->ug_timed_at = c->ng_timed_at = sim->steps_done;
     c->rng = 0x6E67726964ull ^ sim->particle_count; /* the same run gives the same samples */
@@ -459,13 +459,22 @@ static check_choice choose(const ngrid_sim *sim, int valid, const ngridi_recall_
  * with room to spare, in a scene that has moved less than R since the last
  * check (moved: in R, over `steps` steps; < 0 unknown), is checked less and
  * less often, up to NGRIDI_CHECK_EVERY_MAX (the checks cost host time, the
- * more the larger the run); any change starts over at NGRIDI_CHECK_EVERY. On the uniform
- * grid, once its first interval is timed, the check only asks whether a
- * window would do again: every NGRIDI_FALLBACK_CHECK_EVERY. */
+ * more the larger the run); any change starts over at NGRIDI_CHECK_EVERY.
+ * On the uniform grid, once its first interval is timed, the check only
+ * asks whether a window would do again: after NGRIDI_FALLBACK_CHECK_EVERY
+ * steps, then twice as long each time it stays, up to
+ * NGRIDI_FALLBACK_CHECK_EVERY_MAX (measured: these checks, a fresh
+ * placement on the host each, were 8% of the clustered pile's step at
+ * 16,384 every 50 steps). */
 static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
                               const int window_before[3], double moved, uint64_t steps) {
     const ngridi_check *c = &sim->check;
-    if (pick->fallback) return was_fallback ? NGRIDI_FALLBACK_CHECK_EVERY : NGRIDI_CHECK_EVERY;
+    if (pick->fallback) {
+        if (!was_fallback) return NGRIDI_CHECK_EVERY;
+        uint32_t next = c->interval < NGRIDI_FALLBACK_CHECK_EVERY ? NGRIDI_FALLBACK_CHECK_EVERY
+                                                                  : 2 * c->interval;
+        return next < NGRIDI_FALLBACK_CHECK_EVERY_MAX ? next : NGRIDI_FALLBACK_CHECK_EVERY_MAX;
+    }
     /* Fast motion halves it: an impact can fall between two checks. The
      * motion is taken per NGRIDI_CHECK_EVERY steps, so that the halved
      * interval does not halve it back. */
@@ -618,5 +627,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     scratch_free(&s);
     c->next_step = sim->steps_done + c->interval;
     c->ms = now_ms() - start;
+    if (on_device)
+        c->ms_on_window = c->ms_on_window < 0.0 ? c->ms : 0.5 * (c->ms_on_window + c->ms);
     return status;
 }

@@ -47,15 +47,20 @@ int ngridi_cost_harvest(ngrid_sim *sim) {
     return NGRID_OK;
 }
 
-/* The search ms of window w: that of the timed window nearest in largest
- * radius, scaled by window cells (the sort's share does not grow, so this
- * errs dear); < 0 if no window was timed. */
+/* The ms per step of window w: the search of the timed window nearest in
+ * largest radius, scaled by window cells (the sort's share does not grow,
+ * so this errs dear), and its recall checks, which the uniform grid needs
+ * far less often (measured: a check of the 3D pile at 32,768, 7-8 ms, was
+ * 2.3x the window's step); < 0 if no window was timed. */
 static double window_cost(const ngridi_check *c, const int w[3]) {
     int near = -1, r = ngridi_window_largest(w);
     for (int t = 1; t <= NGRIDI_MAX_RADIUS; t++)
         if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
     if (near < 0) return -1.0;
-    return c->ms_ng[near] * ngridi_window_cells(w) / c->ms_ng_cells[near];
+    /* Checked as often as now while the window runs; from the fallback, at the first interval. */
+    uint32_t every = c->fallback || c->interval == 0 ? NGRIDI_CHECK_EVERY : c->interval;
+    double checks = c->ms_on_window > 0.0 ? c->ms_on_window / every : 0.0;
+    return c->ms_ng[near] * ngridi_window_cells(w) / c->ms_ng_cells[near] + checks;
 }
 
 /* Whether the uniform grid should run instead of the window need, which
