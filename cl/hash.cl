@@ -198,11 +198,12 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
  * pair of particles, both ways, binned by its per-axis lattice offset (|dx|, |dy|, |dz| in
  * cells between the two particles' lattice cells: cell_of, by id; lattice
  * lx x ly x ...), NG_CHECK_BINS bins per axis, the last holding the farther
- * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)); and those outside the
- * window (radius window.x, .y, .z) listed as (id, other id, offset packed
- * x | y << 8 | z << 16, each capped at 255) up to `capacity`, their number
- * in found_count[0] even past it. The histogram is counted per work-group
- * in local memory: most contacts fall in a few bins. */
+ * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)); and the pairs outside
+ * the window (radius window.x, .y, .z) that touch, or come within `skin` of
+ * touching in neighbouring grid cells (the near pairs the block holds), listed as (id, other id,
+ * offset packed x | y << 8 | z << 16, each capped at 255) up to `capacity`, their number in
+ * found_count[0] even past it. The histogram is counted per work-group in local memory: most
+ * contacts fall in a few bins. */
 #if NG_DIMS == 3
 #define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS * NG_CHECK_BINS)
 #else
@@ -211,10 +212,24 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
 
 inline uint offset_bin(int d) { return (uint)min(d, NG_CHECK_BINS - 1); }
 
+/* Whether a pair lies within `reach` of touching: the sphere's distance, or
+ * the box's gap on every axis. */
+inline int within_reach(float4 rel_pos, float reach, ngrid_physics P) {
+    if (SHAPE(P) == SHAPE_BOX) {
+        float4 gap = fabs(rel_pos);
+        int near = gap.x < reach && gap.y < reach;
+#if NG_DIMS == 3
+        near = near && gap.z < reach;
+#endif
+        return near;
+    }
+    return dot_dims(rel_pos, rel_pos) < reach * reach;
+}
+
 inline void check_contacts(__global const float4 *pos, __global const uint *cell_first, uint i,
                            ngrid_grid G, ngrid_physics P, __global const uint *cell_of, uint lx,
-                           uint ly, int4 window, __local uint *hist, __global uint *found,
-                           __global uint *found_count, uint capacity) {
+                           uint ly, int4 window, float skin, __local uint *hist,
+                           __global uint *found, __global uint *found_count, uint capacity) {
     float4 p = pos[i];
     uint id = record_id(p);
     if (id >= P.particle_count) return;
@@ -222,7 +237,7 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
     int ox = (int)(own % lx), oy = (int)((own / lx) % ly), oz = (int)(own / (lx * ly));
     int x0, x1, y0, y1, z0, z1;
     cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
-    float collide_dist = 2.0f * P.radius;
+    float collide_dist = 2.0f * P.radius, reach = collide_dist + skin;
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
             uint row = grid_index((int4)(0, y, z, 0), G);
@@ -233,13 +248,16 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
                 float4 rel_pos = dims_mask(q - p), n;
                 float dist;
                 uint other = record_id(q);
-                if (!shape_contact(rel_pos, collide_dist, id, other, &n, &dist, P)) continue;
+                int touch = shape_contact(rel_pos, collide_dist, id, other, &n, &dist, P);
+                if (!touch && !within_reach(rel_pos, reach, P)) continue;
                 uint at = cell_of[other];
                 int dx = abs((int)(at % lx) - ox), dy = abs((int)((at / lx) % ly) - oy);
                 int dz = abs((int)(at / (lx * ly)) - oz);
-                atomic_add(&hist[offset_bin(dx) +
-                                 NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))],
-                           2u);
+                if (touch)
+                    atomic_add(
+                        &hist[offset_bin(dx) +
+                              NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))],
+                        2u);
                 if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
                 /* Listed both ways: each owner completes its own impulse. */
                 uint slot = atomic_add(found_count, 2u);
@@ -261,7 +279,7 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
 __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
                                uint records, ngrid_grid G, ngrid_physics P,
                                __global const uint *cell_of, uint lx, uint ly, int4 window,
-                               __global uint *bins, __global uint *found,
+                               float skin, __global uint *bins, __global uint *found,
                                __global uint *found_count, uint capacity) {
     __local uint hist[CHECK_HISTOGRAM];
     uint i = get_global_id(0), at = get_local_id(0), group = get_local_size(0);
@@ -269,8 +287,8 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
         hist[b] = 0u;
     barrier(CLK_LOCAL_MEM_FENCE);
     if (i < records)
-        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, hist, found, found_count,
-                       capacity);
+        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, skin, hist, found,
+                       found_count, capacity);
     barrier(CLK_LOCAL_MEM_FENCE);
     for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         if (hist[b]) atomic_add(&bins[b], hist[b]);

@@ -127,8 +127,9 @@ int ngridi_offset_in_window(uint32_t packed, const int window[3]) {
            (int)(packed >> 16 & 0xFFu) <= window[2];
 }
 
-int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], double hist[NGRIDI_CHECK_HISTOGRAM],
-                          uint32_t **found, uint32_t *found_count) {
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
+                          double hist[NGRIDI_CHECK_HISTOGRAM], uint32_t **found,
+                          uint32_t *found_count) {
     ngrid_context *ctx = sim->ctx;
     ngridi_completion *k = &sim->completion;
     uint32_t capacity = NGRIDI_EXACT_FOUND_CAP(sim->particle_count);
@@ -160,7 +161,8 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], double hist[NGRID
                            "clEnqueueWriteBuffer");
     if (status == NGRID_OK)
         status =
-            ngridi_hash_check(sim, k->cell_of, window, k->bins, k->found, k->found_count, capacity);
+            ngridi_hash_check(sim, k->cell_of, window, skin, k->bins, k->found, k->found_count,
+                              capacity);
     sim->cur = lattice;
     if (status == NGRID_OK)
         status = cl_status(

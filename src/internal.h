@@ -149,9 +149,10 @@ typedef struct ngridi_recall_table {
              [NGRIDI_MAX_RADIUS_SLOTS]; /* z y x */
 } ngridi_recall_table;
 
-/* Most contacts beyond the window one exact check lists: far more than a
- * window meeting its target leaves (below 0.5% of the contacts). */
-#define NGRIDI_EXACT_FOUND_CAP(n) ((n) / 8 + 1024)
+/* Most pairs beyond the window one exact check lists: far more than a
+ * window meeting its target leaves (below 0.5% of the contacts), with the
+ * near pairs of NGRIDI_CHECK_SKIN. */
+#define NGRIDI_EXACT_FOUND_CAP(n) ((n) / 4 + 1024)
 
 /* Exact completion of the window (completion.c): contacts by id that the
  * last check found at or beyond the window's edge. */
@@ -347,6 +348,15 @@ int ngridi_window_largest(const int window[3]);
 #define NGRIDI_FALLBACK_CHECK_EVERY 50 /* on the uniform grid, which has no recall to guard */
 #define NGRIDI_FALLBACK_CHECK_EVERY_MAX 200 /* doubled up to here while the fallback holds */
 #define NGRIDI_CHECK_SAMPLES 4096           /* particles whose exact contacts a check finds */
+/* The completion also lists the pairs outside the window within this many
+ * R of touching, so that contacts forming before the next check are
+ * completed too (measured, windows alone: the falling layer's penetration
+ * 1.72 R without, 0.79 R with 0.5 R, the uniform grid's 0.81; two blocks
+ * thrown together 1.02 R, the uniform grid's 1.01). Only pairs in
+ * neighbouring cells of the check's grid (2R wide) are seen: most of the
+ * skin's shell. A dense pile's second shell of neighbours sits 0.83 R away:
+ * a skin past that lists them all. */
+#define NGRIDI_CHECK_SKIN 0.5
 
 /* Whether checks run: the neighborhood grid with LATTICE_AUTO or a recall target. */
 int ngridi_check_enabled(const ngrid_sim *sim);
@@ -409,7 +419,7 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase);
 int ngridi_hash_collide(ngrid_sim *sim);
 /* On records ngridi_hash_organize ordered: the recall check's kernel
  * (ngrid_hash_check in cl/hash.cl), cell_of mapping ids to the lattice. */
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], cl_mem bins,
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float skin, cl_mem bins,
                       cl_mem found, cl_mem found_count, cl_uint capacity);
 /* All pairs into sim->force, sim->counts and the overlap buffer. */
 int ngridi_brute_collide(ngrid_sim *sim);
@@ -437,8 +447,9 @@ int ngridi_completion_enqueue(ngrid_sim *sim);
  * `window`, sorted, the offset packed x | y << 8 | z << 16 (each capped at
  * 255); *found_count is UINT32_MAX when there were more than
  * NGRIDI_EXACT_FOUND_CAP(n) (and *found NULL). */
-int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], double hist[NGRIDI_CHECK_HISTOGRAM],
-                          uint32_t **found, uint32_t *found_count);
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
+                          double hist[NGRIDI_CHECK_HISTOGRAM], uint32_t **found,
+                          uint32_t *found_count);
 /* Whether a packed offset (as ngridi_exact_contacts lists) lies in window. */
 int ngridi_offset_in_window(uint32_t packed, const int window[3]);
 void ngridi_completion_clear(ngrid_sim *sim);

@@ -547,12 +547,18 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
     return NGRID_OK;
 }
 
-/* The exact check on the device, into a recall table. */
+/* The exact check on the device, into a recall table; the pairs outside
+ * the window it lists for the completion include those within the skin of
+ * touching. */
 static int exact_table(ngrid_sim *sim, const int window[3], ngridi_recall_table *table,
                        uint32_t **found, uint32_t *found_count) {
     double *hist = malloc(HISTOGRAM * sizeof *hist);
     if (!hist) return host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
-    int status = ngridi_exact_contacts(sim, window, hist, found, found_count);
+    float skin = (float)(NGRIDI_CHECK_SKIN * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
+    int status = ngridi_exact_contacts(sim, window, skin, hist, found, found_count);
+    /* Too many near pairs to list: the contacts alone. */
+    if (status == NGRID_OK && *found_count == UINT32_MAX && skin > 0.0f)
+        status = ngridi_exact_contacts(sim, window, 0.0f, hist, found, found_count);
     if (status == NGRID_OK) ngridi_recall_table_fill(hist, table);
     free(hist);
     return status;

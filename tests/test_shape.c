@@ -270,10 +270,24 @@ static void test_fallback_and_fixed_radius(void **state) {
     ngrid_sim_destroy(sim);
 }
 
+/* Whether two positions lie in neighbouring cells of the uniform grid the
+ * check runs (cells 2R (1 + 1e-5) from the box's low corner, as
+ * grid_cell in cl/hash.cl): the pairs its 27-cell blocks see. */
+static int neighbouring_cells(const float *p, const float *q, double radius, double box_min) {
+    float inv_cell = (float)(1.0 / (2.0 * radius * (1.0 + 1e-5))), origin = (float)box_min;
+    for (int a = 0; a < 3; a++) {
+        int cp = (int)floorf((p[a] - origin) * inv_cell),
+            cq = (int)floorf((q[a] - origin) * inv_cell);
+        if (abs(cp - cq) > 1) return 0;
+    }
+    return 1;
+}
+
 /* The recall check's exact contacts on the device (the uniform grid over a
- * copy, beside the lattice): the count by per-axis lattice offset and the
- * list of those outside an uneven window equal a brute force over the
- * lattice read back, pair by pair; and the lattice is left as it was. */
+ * copy, beside the lattice): the count by per-axis lattice offset, and the
+ * list of the pairs outside an uneven window that touch or come within the
+ * skin of it (those in neighbouring grid cells), equal a brute force over
+ * the lattice read back, pair by pair; and the lattice is left as it was. */
 static void test_exact_check_equals_brute(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 3000;
@@ -289,7 +303,8 @@ static void test_exact_check_equals_brute(void **state) {
     for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
         want[b] = 0.0;
     uint32_t *found = NULL, count = 0;
-    NGT_OK(ctx, ngridi_exact_contacts(sim, window, hist, &found, &count));
+    const float two_r = 2.0f / 64.0f, skin = 0.25f * two_r, reach = two_r + skin;
+    NGT_OK(ctx, ngridi_exact_contacts(sim, window, skin, hist, &found, &count));
     assert_true(count != UINT32_MAX && found != NULL); /* within the list's capacity */
     ngt_lattice after = ngt_read_lattice(ctx, sim);
     assert_memory_equal(after.pos4, l.pos4, sizeof(float) * 4 * l.cells);
@@ -297,23 +312,27 @@ static void test_exact_check_equals_brute(void **state) {
     uint32_t *cell_of = ngt_alloc(sizeof(uint32_t) * n);
     for (uint32_t c = 0; c < l.cells; c++)
         if (ngt_cell_id(&l, c) < n) cell_of[ngt_cell_id(&l, c)] = c;
-    uint32_t listed = 0, inside = 0, lx = l.shape[0], ly = l.shape[1];
-    float two_r = 2.0f / 64.0f;
+    uint32_t listed = 0, inside = 0, near = 0, lx = l.shape[0], ly = l.shape[1];
     for (uint32_t i = 0; i < n; i++)
         for (uint32_t j = 0; j < n; j++) {
             uint32_t a = cell_of[i], b = cell_of[j];
-            if (i == j || !ngt_contact(&l.pos4[(size_t)a * 4], &l.pos4[(size_t)b * 4], 3, two_r))
-                continue;
+            const float *p = &l.pos4[(size_t)a * 4], *q = &l.pos4[(size_t)b * 4];
+            float rx = q[0] - p[0], ry = q[1] - p[1], rz = q[2] - p[2];
+            int touch = i != j && ngt_contact(p, q, 3, two_r);
+            int close = rx * rx + ry * ry + rz * rz < reach * reach &&
+                        neighbouring_cells(p, q, two_r / 2.0, -1.0);
+            if (i == j || (!touch && !close)) continue;
             int dx = abs((int)(a % lx) - (int)(b % lx));
             int dy = abs((int)(a / lx % ly) - (int)(b / lx % ly));
             int dz = abs((int)(a / (lx * ly)) - (int)(b / (lx * ly)));
             const int last = NGRIDI_CHECK_BINS - 1;
             int bx = dx < last ? dx : last, by = dy < last ? dy : last, bz = dz < last ? dz : last;
-            want[bx + NGRIDI_CHECK_BINS * (by + NGRIDI_CHECK_BINS * bz)] += 1.0;
+            if (touch) want[bx + NGRIDI_CHECK_BINS * (by + NGRIDI_CHECK_BINS * bz)] += 1.0;
             if (dx <= window[0] && dy <= window[1] && dz <= window[2]) {
-                inside++;
+                inside += (uint32_t)touch;
                 continue;
             }
+            near += (uint32_t)!touch;
             /* Sorted by (id, other): i, j in loop order. */
             assert_true(listed < count);
             assert_int_equal(found[3 * listed], i);
@@ -324,7 +343,8 @@ static void test_exact_check_equals_brute(void **state) {
             listed++;
         }
     assert_int_equal(listed, count);
-    assert_true(count > 100 && inside > 100); /* both sides of the window were tested */
+    /* Both sides of the window, and near pairs, were tested. */
+    assert_true(count > 100 && inside > 100 && near > 100);
     for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
         assert_true(hist[b] == want[b]);
     free(hist);
