@@ -202,11 +202,8 @@ static void list_names(const device_list *list, char *buf, size_t cap) {
 
 static int open_device(ngrid_context *ctx, cl_platform_id platform, cl_device_id device) {
     cl_int err;
-    ctx->platform = platform;
     ctx->device = device;
     describe_device(platform, device, ctx->device_name, sizeof ctx->device_name);
-    NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_MAX_WORK_GROUP_SIZE,
-                                   sizeof ctx->max_work_group, &ctx->max_work_group, NULL));
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_LOCAL_MEM_SIZE, sizeof ctx->local_mem_bytes,
                                    &ctx->local_mem_bytes, NULL));
     NGRIDI_CL(ctx, clGetDeviceInfo(device, CL_DEVICE_GLOBAL_MEM_SIZE, sizeof ctx->global_mem_bytes,

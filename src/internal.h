@@ -107,11 +107,9 @@ typedef struct ngridi_program {
 } ngridi_program;
 
 struct ngrid_context {
-    cl_platform_id platform;
     cl_device_id device;
     cl_context cl;
     cl_command_queue queue;
-    size_t max_work_group;
     cl_ulong local_mem_bytes;
     cl_ulong global_mem_bytes; /* as the device reports it, or a test's limit */
     cl_ulong device_global_mem_bytes;
@@ -288,8 +286,6 @@ int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes);
  * the runtime choose) and files its event under `phase` (0: none) when the
  * step is being recorded. */
 int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase);
-/* Rebuilds the lattice from the id-order staging buffer and sorts it fully. */
-int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel);
 
 /* Sets the window's radius per axis (each 0..NGRIDI_MAX_RADIUS, the largest
  * >= 1, z 0 in 2D), selecting its kernel variant; NG_RADIUS reads the
@@ -394,10 +390,6 @@ int ngridi_ng_upload_placed(ngrid_sim *sim, const float *pos, const float *vel,
                             const uint32_t shape[3], const uint32_t *id_of_cell);
 /* Organizes the lattice for the gather as NGRID_PARAM_SORT says. */
 int ngridi_ng_organize(ngrid_sim *sim);
-/* One round of the full sort: every line of every axis sorted completely
- * (bitonic), filing events under phase. Sorting one axis can break the order
- * of another, so one round leaves the lattice nearly, not always, sorted. */
-int ngridi_ng_full_sort(ngrid_sim *sim, int phase);
 /* Rounds until a round changes nothing (at most NGRIDI_MAX_SORT_ROUNDS;
  * reads a device flag after each): after a scene load or a state write. */
 int ngridi_ng_sort_until_sorted(ngrid_sim *sim);
@@ -461,8 +453,6 @@ void ngridi_completion_release(ngrid_sim *sim);
 int ngridi_scene_generate(int scene, uint64_t seed, uint32_t n, uint32_t dims,
                           const ngridi_physics *phys, float *pos);
 uint64_t ngridi_splitmix64(uint64_t *state);
-/* Uniform double in [0, 1) from the generator. */
-double ngridi_random_unit(uint64_t *state);
 
 /* ---- CPU double-precision reference (reference.c) ---- */
 

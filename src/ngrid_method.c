@@ -221,7 +221,10 @@ static int sort_axis_global(ngrid_sim *sim, uint32_t axis, uint32_t len, uint32_
     return NGRID_OK;
 }
 
-int ngridi_ng_full_sort(ngrid_sim *sim, int phase) {
+/* One round of the full sort: every line of every axis sorted completely
+ * (bitonic), filing events under phase. Sorting one axis can break the order
+ * of another, so one round leaves the lattice nearly, not always, sorted. */
+static int full_sort(ngrid_sim *sim, int phase) {
     uint32_t stride = 1;
     for (uint32_t axis = 0; axis < sim->dims; axis++) {
         uint32_t len = sim->lattice[axis];
@@ -278,7 +281,7 @@ int ngridi_ng_organize(ngrid_sim *sim) {
         if (status != NGRID_OK) return status;
     }
     if (sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL) return incremental_sort(sim);
-    return ngridi_ng_full_sort(sim, NGRID_PHASE_ORGANIZE);
+    return full_sort(sim, NGRID_PHASE_ORGANIZE);
 }
 
 int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
@@ -287,7 +290,7 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
         cl_uint changed = 0;
         NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->sort_changed, CL_FALSE, 0,
                                             sizeof changed, &changed, 0, NULL, NULL));
-        int status = ngridi_ng_full_sort(sim, 0);
+        int status = full_sort(sim, 0);
         if (status != NGRID_OK) return status;
         NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->sort_changed, CL_TRUE, 0,
                                            sizeof changed, &changed, 0, NULL, NULL));

@@ -11,7 +11,8 @@ uint64_t ngridi_splitmix64(uint64_t *state) {
     return z ^ (z >> 31);
 }
 
-double ngridi_random_unit(uint64_t *state) {
+/* Uniform double in [0, 1) from the generator. */
+static double random_unit(uint64_t *state) {
     return (double)(ngridi_splitmix64(state) >> 11) * (1.0 / 9007199254740992.0);
 }
 
@@ -26,7 +27,7 @@ static void scene_paper(uint64_t *rng, uint32_t n, uint32_t dims, const ngridi_p
     for (uint32_t i = 0; i < n; i++) {
         uint32_t cell[3] = {i % side, (i / side) % side, i / (side * side)};
         for (uint32_t a = 0; a < dims; a++) {
-            double offset = (2.0 * ngridi_random_unit(rng) - 1.0) * jitter;
+            double offset = (2.0 * random_unit(rng) - 1.0) * jitter;
             pos[(size_t)i * dims + a] = (float)(phys->box_min + r + spacing * cell[a] + offset);
         }
     }
@@ -37,7 +38,7 @@ static void scene_random(uint64_t *rng, uint32_t n, uint32_t dims, const ngridi_
                          float *pos) {
     double lo = phys->box_min + phys->radius, span = phys->box_max - phys->radius - lo;
     for (size_t i = 0; i < (size_t)n * dims; i++)
-        pos[i] = (float)(lo + span * ngridi_random_unit(rng));
+        pos[i] = (float)(lo + span * random_unit(rng));
 }
 
 /* A point uniform in the ball (disc in 2D) of the given radius, by rejection. */
@@ -46,7 +47,7 @@ static void random_in_ball(uint64_t *rng, uint32_t dims, double radius, double *
     do {
         len2 = 0.0;
         for (uint32_t a = 0; a < dims; a++) {
-            out[a] = 2.0 * ngridi_random_unit(rng) - 1.0;
+            out[a] = 2.0 * random_unit(rng) - 1.0;
             len2 += out[a] * out[a];
         }
     } while (len2 > 1.0);
@@ -77,7 +78,7 @@ static void scene_clustered(uint64_t *rng, uint32_t n, uint32_t dims, const ngri
     for (int c = 0; c < CLUSTERS; c++)
         for (uint32_t a = 0; a < dims; a++)
             centres[c][a] =
-                phys->box_min + blob + r + (extent - 2 * (blob + r)) * ngridi_random_unit(rng);
+                phys->box_min + blob + r + (extent - 2 * (blob + r)) * random_unit(rng);
     scene_random(rng, n, dims, phys, pos);
     for (uint32_t i = 0; i < clustered; i++) {
         double offset[3];
@@ -108,7 +109,7 @@ static void scene_dam(uint64_t *rng, uint32_t n, uint32_t dims, const ngridi_phy
         uint32_t layer = i / layer_size, in_layer = i % layer_size;
         uint32_t cell[3] = {in_layer % k, layer, dims == 3 ? in_layer / k : 0};
         for (uint32_t a = 0; a < dims; a++) {
-            double jitter = (2.0 * ngridi_random_unit(rng) - 1.0) * 0.01 * r;
+            double jitter = (2.0 * random_unit(rng) - 1.0) * 0.01 * r;
             double x = phys->box_min + r + spacing * cell[a] + jitter;
             pos[(size_t)i * dims + a] = (float)clamp_to_box(x, phys);
         }

@@ -330,7 +330,8 @@ static int all_finite(const float *values, size_t count) {
     return 1;
 }
 
-int ngridi_sim_place_staged(ngrid_sim *sim, int has_vel) {
+/* Rebuilds the lattice from the id-order staging buffer and sorts it fully. */
+static int place_staged(ngrid_sim *sim, int has_vel) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->place;
     cl_uint cells = sim->cells, count = sim->particle_count, vel_flag = (cl_uint)has_vel;
@@ -380,7 +381,7 @@ static int upload_state(ngrid_sim *sim, const float *pos, const float *vel) {
     if (vel)
         NGRIDI_CL(ctx, clEnqueueWriteBuffer(ctx->queue, sim->staging_vel, CL_TRUE, 0, bytes, vel, 0,
                                             NULL, NULL));
-    return ngridi_sim_place_staged(sim, vel != NULL);
+    return place_staged(sim, vel != NULL);
 }
 
 /* A new state gets its radius chosen before its first step. */
