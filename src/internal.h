@@ -165,20 +165,18 @@ typedef struct ngridi_completion {
 
 /* The recall check and what it decided (recall_check.c). */
 typedef struct ngridi_check {
-    uint64_t next_step;         /* steps_done at which the next check runs */
-    uint64_t rng;               /* picks the sampled particles */
-    double estimate;            /* recall of the search in use at the last check; < 0: none yet */
-    double ms;                  /* wall time of the last check */
-    double ms_on_window;        /* of the checks of a window (blended); < 0: none yet */
-    uint64_t fallback_steps;    /* steps run on the uniform grid since the state was set */
-    int fallback;               /* the uniform grid runs until a window reaches the target */
-    int calm;                   /* checks in a row that allowed a smaller radius */
-    uint32_t interval;          /* steps from this check to the next */
-    float *last_pos;            /* positions by id at the last check, for the motion since */
-    int last_pos_set;           /* last_pos holds this state's positions */
-    uint64_t last_pos_step;     /* steps_done when last_pos was kept */
-    uint32_t declined_shape[3]; /* a fresh placement's shape the last check declined */
-    int declined_for;           /* checks it still stands for; 0: none */
+    uint64_t next_step;      /* steps_done at which the next check runs */
+    uint64_t rng;            /* picks the sampled particles */
+    double estimate;         /* recall of the search in use at the last check; < 0: none yet */
+    double ms;               /* wall time of the last check */
+    double ms_on_window;     /* of the checks of a window (blended); < 0: none yet */
+    uint64_t fallback_steps; /* steps run on the uniform grid since the state was set */
+    int fallback;            /* the uniform grid runs until a window reaches the target */
+    int calm;                /* checks in a row that allowed a smaller radius */
+    uint32_t interval;       /* steps from this check to the next */
+    float *last_pos;         /* positions by id at the last check, for the motion since */
+    int last_pos_set;        /* last_pos holds this state's positions */
+    uint64_t last_pos_step;  /* steps_done when last_pos was kept */
     ngridi_recall_table last_recall; /* by window at the last check */
     int last_recall_set;             /* last_recall holds the lattice in use */
     /* What each search costs here, for NGRID_PARAM_LEAST_COST: device ms of

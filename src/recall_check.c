@@ -34,12 +34,6 @@
 /* A shape is re-chosen when an axis drifts this far from the ideal one. */
 #define SHAPE_DRIFT 0.1
 
-/* A fresh placement the check declined is not tried again in nearly its
- * shape for this many checks: placing it on the host is the dearest part of
- * a check (measured: 200 of 300 ms at 262,144 while the block collapses,
- * declined at every check). */
-#define DECLINE_CHECKS 4
-
 static double now_ms(void) {
 #if defined(_WIN32)
     return 1000.0 * (double)clock() / CLOCKS_PER_SEC;
@@ -60,7 +54,6 @@ void ngridi_check_reset(ngrid_sim *sim) {
     c->interval = NGRIDI_CHECK_EVERY;
     c->last_pos_set = 0;
     c->last_recall_set = 0;
-    c->declined_for = 0;
     for (int r = 0; r < NGRIDI_MAX_RADIUS_SLOTS; r++)
         c->ms_ng[r] = -1.0;
     c->ms_ug = c->ms_on_window = -1.0;
@@ -535,11 +528,9 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
         if (status != NGRID_OK) return status;
     }
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
-    const ngridi_check *c = &sim->check;
     if (valid && !shape_drifted(shape, sim->lattice) &&
         !(target > 0.0 && ngridi_window_recall(current, sim->window) < target))
         return NGRID_OK;
-    if (valid && c->declined_for > 0 && !shape_drifted(shape, c->declined_shape)) return NGRID_OK;
     uint64_t cells = (uint64_t)shape[0] * shape[1] * shape[2];
     s->fresh_id_of_cell = malloc((size_t)cells * sizeof(uint32_t));
     s->fresh_cell_of = malloc((size_t)n * sizeof(uint32_t));
@@ -631,12 +622,6 @@ int ngridi_check_run(ngrid_sim *sim) {
                 next_interval(sim, &pick, was_fallback, window_before, moved, steps_since);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
-            if (fresh_table && valid && !pick.replace) {
-                memcpy(c->declined_shape, shape, sizeof c->declined_shape);
-                c->declined_for = DECLINE_CHECKS;
-            } else if (c->declined_for > 0) {
-                c->declined_for = pick.replace ? 0 : c->declined_for - 1;
-            }
             c->estimate = pick.estimate;
             const ngridi_recall_table *kept = pick.replace ? fresh : (valid ? current : NULL);
             c->last_recall_set = kept && !pick.fallback;
