@@ -232,7 +232,7 @@ struct ngrid_sim {
     cl_event last_event[NGRIDI_PHASES + 1];
 };
 
-/* ---- errors (context.c) ---- */
+/* ---- errors (error.c) ---- */
 
 /* Formats a message into ctx->errmsg and returns status. ctx may be NULL. */
 int ngridi_fail(ngrid_context *ctx, int status, const char *fmt, ...)
