@@ -44,6 +44,8 @@ int view_sim_open(view_sim *vs, const view_options *opt) {
     status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, opt->radius);
     if (status != NGRID_OK) return report(vs, "cannot set the radius", status);
     vs->radius = opt->radius;
+    vs->window[0] = vs->window[1] = (uint32_t)opt->radius;
+    vs->window[2] = opt->dims == 3 ? (uint32_t)opt->radius : 0;
     /* Before the box and collider are read: the renderer frames that box. */
     char what[128];
     status =
@@ -130,6 +132,8 @@ void view_sim_statistics(view_sim *vs) {
     int64_t radius = vs->radius;
     if (ngrid_sim_get_param_i(vs->sim, NGRID_PARAM_NG_RADIUS, &radius) == NGRID_OK)
         vs->radius = (int)radius;
+    if (ngrid_sim_window_radius(vs->sim, vs->window) != NGRID_OK)
+        vs->window[0] = vs->window[1] = vs->window[2] = (uint32_t)vs->radius;
 }
 
 void view_sim_cycle_method(view_sim *vs) {
@@ -263,7 +267,13 @@ void view_sim_title(const view_sim *vs, char *buf, size_t cap) {
     if (vs->ms_per_step >= 0.0) snprintf(ms, sizeof ms, "%.2f", vs->ms_per_step);
     if (vs->recall >= 0.0) snprintf(recall, sizeof recall, "%.4f", vs->recall);
     if (vs->estimate >= 0.0) snprintf(estimate, sizeof estimate, "%.4f", vs->estimate);
-    snprintf(buf, cap, "ngrid-view  N=%lu %uD  %s r=%d  %s ms/step  recall %s (estimate %s)%s",
-             (unsigned long)vs->count, (unsigned)vs->dims, view_method_name(vs->method), vs->radius,
-             ms, recall, estimate, vs->paused ? "  paused" : "");
+    char window[48];
+    if (vs->dims == 3)
+        snprintf(window, sizeof window, "%ux%ux%u", (unsigned)vs->window[0],
+                 (unsigned)vs->window[1], (unsigned)vs->window[2]);
+    else
+        snprintf(window, sizeof window, "%ux%u", (unsigned)vs->window[0], (unsigned)vs->window[1]);
+    snprintf(buf, cap, "ngrid-view  N=%lu %uD  %s window %s  %s ms/step  recall %s (estimate %s)%s",
+             (unsigned long)vs->count, (unsigned)vs->dims, view_method_name(vs->method), window, ms,
+             recall, estimate, vs->paused ? "  paused" : "");
 }

@@ -30,6 +30,7 @@ typedef struct view_sim {
     double ms_per_step; /* < 0: not measured yet */
     double recall;      /* < 0: undefined (no contacts) or not measured */
     double estimate;    /* the library's live recall estimate; < 0: none yet */
+    uint32_t window[3]; /* the window's radius per axis (ngrid_sim_window_radius) */
 } view_sim;
 
 /* Creates the context and the simulation, sets the options' method and
