@@ -1,4 +1,4 @@
-# ngrid-bench: the command line benchmarker (see ../../shared/BENCH.md).
+# ngrid-bench: the command line benchmarker (its CLI and CSV: ngrid-bench --help).
 # It uses only the public header and links the public `ngrid` target; the
 # device listing also reads a few OpenCL device properties directly, and
 # roofline runs its own two kernels on the library's device.

@@ -25,7 +25,7 @@ int bench_track_main(const bench_options *opt);
 /* Runs subcommand BENCH_CMD_* (bench_commands.c); returns its exit code. */
 int bench_command_run(int command, const bench_options *opt);
 
-/* sweep's columns (BENCH.md), and one row's fields in that order; the caller
+/* sweep's columns (fixed, append-only), and one row's fields in that order; the caller
  * appends any further fields and ends the row. */
 extern const char bench_sweep_columns[];
 /* The columns every long-format row starts with: format_version through

@@ -18,7 +18,7 @@ int bench_csv_open(bench_csv *w, const char *path);
 /* Flushes and closes; returns 0, or -1 if anything failed to be written. */
 int bench_csv_close(bench_csv *w);
 
-/* A header line, written as given (it is the contract of BENCH.md). */
+/* A header line, written as given (the columns are a contract: append-only). */
 void bench_csv_header(bench_csv *w, const char *columns);
 
 /* One field each; the separator is added as needed. */

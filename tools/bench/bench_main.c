@@ -1,4 +1,4 @@
-/* ngrid-bench: the command line benchmarker of ngrid (see BENCH.md).
+/* ngrid-bench: the command line benchmarker of ngrid (its CLI and CSV: --help).
  * Uses only the public header, as any user would. */
 #include "bench.h"
 

@@ -1,4 +1,4 @@
-/* ngrid-bench: command line options (see BENCH.md for the contract). */
+/* ngrid-bench: command line options (the contract: ngrid-bench --help). */
 #ifndef NGRID_BENCH_OPTIONS_H
 #define NGRID_BENCH_OPTIONS_H
 

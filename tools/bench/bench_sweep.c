@@ -22,7 +22,7 @@ static const char table1_columns[] =
 /* The paper ran its Table 1 at this radius. */
 #define TABLE1_PAPER_RADIUS 4
 
-/* Appended in format_version 2 (BENCH.md), after any subcommand columns. */
+/* Appended in format_version 2, after any subcommand columns (append-only). */
 const char bench_run_long_columns[] =
     ",recall_min,recall_mean,penetration_max,force_error_mean,samples,box,radius_chosen,"
     "fallback_steps,recall_target,lattice,warmup,tail,sample_every,box_half,scene_fill,"
