@@ -251,6 +251,11 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     memcpy(sim->iparam, next, sizeof next);
     memcpy(sim->window, window, sizeof window);
     sim->kernels = kernels;
+    /* With a recall target, a window set by hand is checked at the next
+     * step: the completion's lists were taken for the one before. */
+    if (param == NGRID_PARAM_NG_RADIUS && value != previous &&
+        sim->fparam[NGRID_PARAM_RECALL_TARGET - 200] > 0.0)
+        sim->check.next_step = sim->steps_done;
     /* What the checks decided holds for the search they watched. */
     if ((param == NGRID_PARAM_METHOD || param == NGRID_PARAM_LATTICE) && value != previous) {
         sim->check.next_step = sim->steps_done;
