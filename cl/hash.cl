@@ -212,20 +212,6 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
 
 inline uint offset_bin(int d) { return (uint)min(d, NG_CHECK_BINS - 1); }
 
-/* Whether a pair lies within `reach` of touching: the sphere's distance, or
- * the box's gap on every axis. */
-inline int within_reach(float4 rel_pos, float reach, ngrid_physics P) {
-    if (SHAPE(P) == SHAPE_BOX) {
-        float4 gap = fabs(rel_pos);
-        int near = gap.x < reach && gap.y < reach;
-#if NG_DIMS == 3
-        near = near && gap.z < reach;
-#endif
-        return near;
-    }
-    return dot_dims(rel_pos, rel_pos) < reach * reach;
-}
-
 inline void check_contacts(__global const float4 *pos, __global const uint *cell_first, uint i,
                            ngrid_grid G, ngrid_physics P, __global const uint *cell_of, uint lx,
                            uint ly, int4 window, float skin, __local uint *hist,

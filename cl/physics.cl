@@ -97,6 +97,23 @@ inline float4 coincident_direction(uint id_a, uint id_b) {
     return id_a < id_b ? d : -d;
 }
 
+/* Whether the boxes' gap is below reach on every axis. */
+inline int boxes_within(float4 rel_pos, float reach) {
+    float4 gap = fabs(rel_pos);
+    int near = gap.x < reach && gap.y < reach;
+#if NG_DIMS == 3
+    near = near && gap.z < reach;
+#endif
+    return near;
+}
+
+/* Whether a pair lies within `reach` of touching: the spheres' distance, or
+ * the boxes' gap on every axis (the recall check's near pairs). */
+inline int within_reach(float4 rel_pos, float reach, ngrid_physics P) {
+    if (SHAPE(P) == SHAPE_BOX) return boxes_within(rel_pos, reach);
+    return dot_dims(rel_pos, rel_pos) < reach * reach;
+}
+
 /* Narrow phase. rel_pos = pB - pA. Spheres (circles): touching when the
  * distance is below collide_dist, normal along rel_pos. Axis-aligned boxes
  * of half-size R: touching when they overlap on every axis, normal along
@@ -104,12 +121,8 @@ inline float4 coincident_direction(uint id_a, uint id_b) {
 inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_b, float4 *n,
                          float *dist, ngrid_physics P) {
     if (SHAPE(P) == SHAPE_BOX) {
+        if (!boxes_within(rel_pos, collide_dist)) return 0;
         float4 gap = fabs(rel_pos);
-        int touching = gap.x < collide_dist && gap.y < collide_dist;
-#if NG_DIMS == 3
-        touching = touching && gap.z < collide_dist;
-#endif
-        if (!touching) return 0;
         /* Least overlap = largest separation on one axis (ties: lowest axis). */
         int axis = gap.y > gap.x ? 1 : 0;
 #if NG_DIMS == 3
