@@ -194,16 +194,17 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
 }
 
 /* The neighborhood grid's recall check (src/completion.c), on records the
- * uniform grid has put in cell order: every exact contact of every
- * pair of particles, both ways, binned by its per-axis lattice offset (|dx|, |dy|, |dz| in
- * cells between the two particles' lattice cells: cell_of, by id; lattice
+ * uniform grid has put in cell order. Every exact contact, counted both
+ * ways, is binned by its per-axis lattice offset (|dx|, |dy|, |dz| in cells
+ * between the two particles' lattice cells: cell_of, by id; lattice
  * lx x ly x ...), NG_CHECK_BINS bins per axis, the last holding the farther
- * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)); and the pairs outside
- * the window (radius window.x, .y, .z) that touch, or come within `skin` of
- * touching in neighbouring grid cells (the near pairs the block holds), listed as (id, other id,
- * offset packed x | y << 8 | z << 16, each capped at 255) up to `capacity`, their number in
- * found_count[0] even past it. The histogram is counted per work-group in local memory: most
- * contacts fall in a few bins. */
+ * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)). The pairs outside the
+ * window that touch, or come within `skin` of touching in neighbouring grid
+ * cells (the near pairs the block holds), are listed both ways as (id,
+ * other id, offset packed x | y << 8 | z << 16, each capped at 255) up to
+ * `capacity`, their number in found_count[0] even past it. The histogram
+ * is counted per work-group in local memory: most contacts fall in a few
+ * bins. */
 #if NG_DIMS == 3
 #define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS * NG_CHECK_BINS)
 #else
@@ -244,7 +245,7 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
                         &hist[offset_bin(dx) +
                               NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))],
                         2u);
-                if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
+                if (in_window(dx, dy, dz, window)) continue;
                 /* Listed both ways: each owner completes its own impulse. */
                 uint slot = atomic_add(found_count, 2u);
                 uint offset =

@@ -18,6 +18,13 @@
 #define WINDOW_Z window.z
 #endif
 
+/* Whether a lattice offset (|dx|, |dy|, |dz| in cells) lies in the window:
+ * the pairs the gather finds itself, which the completion and the recall
+ * check's lists leave to it. */
+inline int in_window(int dx, int dy, int dz, int4 window) {
+    return dx <= window.x && dy <= window.y && dz <= window.z;
+}
+
 /* The contact terms of the particle in cell c (record p, velocity v) from
  * the record in cell j, if they touch. Sentinels sit at +inf and never do. */
 inline void visit(__global const float4 *pos, __global const float4 *vel, uint j, float4 p,
@@ -193,7 +200,7 @@ __kernel void ngrid_complete(__global const float4 *pos, __global const float4 *
         uint j = cell_of[partners[e]];
         int dx = abs((int)(j % lx) - cx), dy = abs((int)((j / lx) % ly) - cy);
         int dz = abs((int)(j / (lx * ly)) - cz);
-        if (dx <= window.x && dy <= window.y && dz <= window.z) continue;
+        if (in_window(dx, dy, dz, window)) continue;
         visit(pos, vel, j, p, v, id, collide_dist, &sum, &touching, P);
     }
     sum.w = (float)touching;

@@ -2,12 +2,12 @@
  * finds every exact contact (on the device, ngridi_exact_contacts below),
  * and hands the ones outside the window to the device as lists by id;
  * every gather until the next check adds those that lie outside the window
- * then (cl/ngrid_gather.cl,
- * ngrid_complete). The pairs a window misses in a settled pile are the same
- * step after step (measured: 69 of 112,110 contacts in the 3D paper pile at
- * step 1,000, r = 3, all at lattice distance 4, half of them overlapping by
- * more than 0.8 R), so completing them stops particles sinking into each
- * other where recall alone would call the window good. */
+ * then (cl/ngrid_gather.cl, ngrid_complete). The pairs a window misses in a
+ * settled pile are the same step after step (measured: 69 of 112,110
+ * contacts in the 3D paper pile at step 1,000, r = 3, all at lattice
+ * distance 4, half of them overlapping by more than 0.8 R), so completing
+ * them stops particles sinking into each other where recall alone would
+ * call the window good. */
 #include <stdlib.h>
 
 #include "internal.h"
@@ -160,9 +160,8 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
                                                 sizeof(cl_uint), bins, 0, NULL, NULL),
                            "clEnqueueWriteBuffer");
     if (status == NGRID_OK)
-        status =
-            ngridi_hash_check(sim, k->cell_of, window, skin, k->bins, k->found, k->found_count,
-                              capacity);
+        status = ngridi_hash_check(sim, k->cell_of, window, skin, k->bins, k->found, k->found_count,
+                                   capacity);
     sim->cur = lattice;
     if (status == NGRID_OK)
         status = cl_status(

@@ -188,8 +188,8 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }
 
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float skin,
-                      cl_mem bins, cl_mem found, cl_mem found_count, cl_uint capacity) {
+int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float skin, cl_mem bins,
+                      cl_mem found, cl_mem found_count, cl_uint capacity) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->hash_check;
     ngridi_grid grid;

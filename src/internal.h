@@ -365,6 +365,8 @@ int ngridi_check_run(ngrid_sim *sim);
 void ngridi_check_release(ngrid_sim *sim);
 /* Books the timed step's device ms under the search that ran in it. */
 int ngridi_cost_harvest(ngrid_sim *sim);
+/* Books a check's wall ms on the window (it adds to the window's cost). */
+void ngridi_cost_book_check(ngrid_sim *sim, double ms);
 /* Whether the uniform grid should run instead of the window `need` (which
  * meets the target): timed cheaper, or due to be timed. */
 int ngridi_cost_prefers_uniform_grid(const ngrid_sim *sim, const int need[3]);

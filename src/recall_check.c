@@ -552,15 +552,13 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
  * touching. */
 static int exact_table(ngrid_sim *sim, const int window[3], ngridi_recall_table *table,
                        uint32_t **found, uint32_t *found_count) {
-    double *hist = malloc(HISTOGRAM * sizeof *hist);
-    if (!hist) return host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
+    double hist[HISTOGRAM];
     float skin = (float)(NGRIDI_CHECK_SKIN * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
     int status = ngridi_exact_contacts(sim, window, skin, hist, found, found_count);
     /* Too many near pairs to list: the contacts alone. */
     if (status == NGRID_OK && *found_count == UINT32_MAX && skin > 0.0f)
         status = ngridi_exact_contacts(sim, window, 0.0f, hist, found, found_count);
     if (status == NGRID_OK) ngridi_recall_table_fill(hist, table);
-    free(hist);
     return status;
 }
 
@@ -582,9 +580,9 @@ int ngridi_check_run(ngrid_sim *sim) {
     /* With a recall target, the lattice in use is checked whole, on the
      * device, and the contacts beyond the window go to the exact completion;
      * without one (the check only re-shapes) a host sample does. */
-    ngridi_recall_table *tables = calloc(2, sizeof *tables);
-    ngridi_recall_table *current = tables, *fresh = tables ? tables + 1 : NULL;
-    if (status == NGRID_OK && !tables) status = host_status(sim, NGRID_ERR_OUT_OF_MEMORY);
+    ngridi_recall_table tables[2];
+    memset(tables, 0, sizeof tables);
+    ngridi_recall_table *current = &tables[0], *fresh = &tables[1];
     uint32_t *found = NULL, found_count = 0;
     int on_device = valid && target > 0.0;
     if (status == NGRID_OK && on_device)
@@ -629,11 +627,9 @@ int ngridi_check_run(ngrid_sim *sim) {
         }
     }
     free(found);
-    free(tables);
     scratch_free(&s);
     c->next_step = sim->steps_done + c->interval;
     c->ms = now_ms() - start;
-    if (on_device)
-        c->ms_on_window = c->ms_on_window < 0.0 ? c->ms : 0.5 * (c->ms_on_window + c->ms);
+    if (on_device) ngridi_cost_book_check(sim, c->ms);
     return status;
 }

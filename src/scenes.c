@@ -77,8 +77,7 @@ static void scene_clustered(uint64_t *rng, uint32_t n, uint32_t dims, const ngri
     double centres[CLUSTERS][3];
     for (int c = 0; c < CLUSTERS; c++)
         for (uint32_t a = 0; a < dims; a++)
-            centres[c][a] =
-                phys->box_min + blob + r + (extent - 2 * (blob + r)) * random_unit(rng);
+            centres[c][a] = phys->box_min + blob + r + (extent - 2 * (blob + r)) * random_unit(rng);
     scene_random(rng, n, dims, phys, pos);
     for (uint32_t i = 0; i < clustered; i++) {
         double offset[3];

@@ -47,6 +47,10 @@ int ngridi_cost_harvest(ngrid_sim *sim) {
     return NGRID_OK;
 }
 
+void ngridi_cost_book_check(ngrid_sim *sim, double ms) {
+    sim->check.ms_on_window = blend(sim->check.ms_on_window, ms);
+}
+
 /* The ms per step of window w: the search of the timed window nearest in
  * largest radius, scaled by window cells (the sort's share does not grow,
  * so this errs dear), and its recall checks, which the uniform grid needs
@@ -58,7 +62,7 @@ static double window_cost(const ngridi_check *c, const int w[3]) {
         if (c->ms_ng[t] >= 0.0 && (near < 0 || abs(t - r) < abs(near - r))) near = t;
     if (near < 0) return -1.0;
     /* Checked as often as now while the window runs; from the fallback, at the first interval. */
-    uint32_t every = c->fallback || c->interval == 0 ? NGRIDI_CHECK_EVERY : c->interval;
+    uint32_t every = c->fallback ? NGRIDI_CHECK_EVERY : c->interval;
     double checks = c->ms_on_window > 0.0 ? c->ms_on_window / every : 0.0;
     return c->ms_ng[near] * ngridi_window_cells(w) / c->ms_ng_cells[near] + checks;
 }
