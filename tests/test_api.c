@@ -62,6 +62,22 @@ static void test_status_strings(void **state) {
     }
 }
 
+/* Every method the METHOD parameter takes has its bench name, and nothing
+ * else has one. */
+static void test_method_names(void **state) {
+    (void)state;
+    double lo, hi;
+    assert_int_equal(ngrid_param_bounds(NGRID_PARAM_METHOD, &lo, &hi), NGRID_OK);
+    assert_string_equal(ngrid_method_name(NGRID_METHOD_NEIGHBORHOOD_GRID), "ng");
+    assert_string_equal(ngrid_method_name(NGRID_METHOD_UNIFORM_GRID), "ug");
+    assert_string_equal(ngrid_method_name(NGRID_METHOD_BRUTE_FORCE), "brute");
+    for (int m = (int)lo; m <= (int)hi; m++)
+        assert_non_null(ngrid_method_name(m));
+    const int unknown[] = {(int)lo - 1, (int)hi + 1, -1, 1000, INT_MIN, INT_MAX};
+    for (size_t i = 0; i < sizeof unknown / sizeof unknown[0]; i++)
+        assert_null(ngrid_method_name(unknown[i]));
+}
+
 static void test_destroy_null(void **state) {
     (void)state;
     ngrid_context_destroy(NULL);
@@ -463,6 +479,7 @@ int main(void) {
         cmocka_unit_test(test_version),
         cmocka_unit_test(test_status_values),
         cmocka_unit_test(test_status_strings),
+        cmocka_unit_test(test_method_names),
         cmocka_unit_test(test_destroy_null),
         cmocka_unit_test(test_static_texts_on_null),
         cmocka_unit_test(test_param_bounds_misuse),

@@ -106,6 +106,11 @@ typedef struct ngrid_sim ngrid_sim;
 #define NGRID_METHOD_UNIFORM_GRID 2
 #define NGRID_METHOD_BRUTE_FORCE 3
 
+/* The method's short name ("ng", "ug", "brute": the names ngrid-bench and
+ * the viewer take), or NULL for a value that names no method. Lets a tool
+ * list every method without a table of its own. */
+NGRID_API const char *ngrid_method_name(int method);
+
 /* Sorts of the neighborhood grid (NGRID_PARAM_SORT). */
 #define NGRID_SORT_FULL 1        /* bitonic per axis, every step */
 #define NGRID_SORT_INCREMENTAL 2 /* odd-even transposition passes */

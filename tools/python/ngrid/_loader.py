@@ -45,6 +45,7 @@ PROTOTYPES = {
     "ngrid_version_number": (_c_int, []),
     "ngrid_version_string": (_c_char_p, []),
     "ngrid_status_string": (_c_char_p, [_c_int]),
+    "ngrid_method_name": (_c_char_p, [_c_int]),
     "ngrid_device_count": (_c_int, []),
     "ngrid_device_name": (_c_int, [_c_int, _c_char_p, _c_size_t]),
     "ngrid_context_create": (_c_int, [_c_char_p, ctypes.POINTER(CONTEXT_P)]),
