@@ -71,6 +71,16 @@ def test_status_string():
         ngrid.status_string(2**40)
 
 
+def test_method_names():
+    lo, hi = ngrid.param_bounds(ngrid.PARAM_METHOD)
+    names = [ngrid.method_name(m) for m in range(int(lo), int(hi) + 1)]
+    assert names == ["ng", "ug", "brute"]
+    assert ngrid.method_name(ngrid.METHOD_UNIFORM_GRID) == "ug"
+    assert ngrid.method_name(int(hi) + 1) is None and ngrid.method_name(0) is None
+    with pytest.raises(ValueError):
+        ngrid.method_name(2**40)
+
+
 def test_error_names_and_text():
     err = ngrid.NgridError(ngrid.ERR_STATE, "the library's words", "ngrid_sim_step")
     assert err.status_name == "ERR_STATE"

@@ -29,6 +29,14 @@ def status_string(status: int) -> str:
     return _loader.text(_loader.lib().ngrid_status_string(status))
 
 
+def method_name(method: int) -> Union[str, None]:
+    """The method's short name (``"ng"``, ``"ug"``, ``"brute"``: what ngrid-bench
+    and the viewer take), or None for a value that names no method."""
+    method = _checks.int32(method, "method")
+    text = _loader.lib().ngrid_method_name(method)
+    return None if text is None else _loader.text(text)
+
+
 def device_count() -> int:
     """The number of OpenCL devices over all platforms (0 when there are none)."""
     return int(_loader.lib().ngrid_device_count())
