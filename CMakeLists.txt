@@ -76,7 +76,7 @@ add_custom_command(
   COMMENT "Embedding OpenCL kernel sources" VERBATIM)
 
 set(NGRID_LIB_SOURCES
-    src/error.c src/context.c src/program.c src/sim.c src/params.c src/ngrid_method.c
+    src/error.c src/context.c src/program.c src/device.c src/state.c src/variant.c src/sim.c src/params.c src/ngrid_sort.c src/ngrid_method.c
     src/hash_method.c src/brute_method.c src/method.c src/metrics.c
     src/scenes.c src/reference.c src/lattice.c src/recall_check.c src/search_cost.c src/window.c
     src/completion.c

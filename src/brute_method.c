@@ -1,13 +1,11 @@
 /* Brute force: every pair, tiled through local memory. The exact reference
  * for small N: O(N^2), so meant for N up to 65,536 (larger N works, slowly). */
-#include "internal.h"
+#include "method.h"
 
 #define BRUTE_TILE 64
 
-int ngridi_brute_collide(ngrid_sim *sim) {
+static int search(ngrid_sim *sim, ngridi_state *st) {
     ngrid_context *ctx = sim->ctx;
-    int status = ngridi_hash_reserve(sim); /* for its overlap buffer */
-    if (status != NGRID_OK) return status;
     cl_kernel c = sim->kernels->brute_collide;
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
@@ -15,14 +13,24 @@ int ngridi_brute_collide(ngrid_sim *sim) {
     /* The kernel pads the last tile (records may be any count). */
     size_t tile = records < BRUTE_TILE ? records : BRUTE_TILE;
     cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
-    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &sim->force);
-    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &sim->counts);
-    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &sim->hash.overlap);
+    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &st->force);
+    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &st->counts);
+    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &st->overlap);
     err |= clSetKernelArg(c, 5, sizeof records, &records);
     err |= clSetKernelArg(c, 6, sizeof phys, &phys);
     err |= clSetKernelArg(c, 7, tile * 4 * sizeof(cl_float), NULL);
     NGRIDI_CL(ctx, err);
     return ngridi_enqueue(sim, c, records, tile, NGRID_PHASE_GATHER);
 }
+
+const ngridi_method ngridi_brute_force = {
+    .id = NGRID_METHOD_BRUTE_FORCE,
+    .name = "brute",
+    .exact = 1,
+    .keeps_lattice_order = 1, /* it reads the records where they are */
+    .max_lane_width = 0,
+    .search = search,
+    .release = NULL,
+};

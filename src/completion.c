@@ -14,12 +14,9 @@
 
 void ngridi_completion_release(ngrid_sim *sim) {
     ngridi_completion *k = &sim->completion;
-    cl_mem *all[] = {&k->cell_of, &k->owners, &k->start,      &k->partners,
-                     &k->bins,    &k->found,  &k->found_count};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-        if (*all[i]) clReleaseMemObject(*all[i]);
-        *all[i] = NULL;
-    }
+    cl_mem *const all[] = {&k->cell_of, &k->owners, &k->start,      &k->partners,
+                           &k->bins,    &k->found,  &k->found_count};
+    ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     k->owner_count = 0;
     k->partner_capacity = 0;
 }
@@ -67,14 +64,14 @@ int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t
 }
 
 /* Each id's lattice cell into k->cell_of, from the records in use. */
-static int map_cells(ngrid_sim *sim, int phase) {
+static int map_cells(ngrid_sim *sim, const ngridi_state *st, int phase) {
     ngrid_context *ctx = sim->ctx;
     ngridi_completion *k = &sim->completion;
     cl_uint cells = sim->cells, n = sim->particle_count;
     int status = ngridi_buffer_reserve(ctx, &k->cell_of, (size_t)n * sizeof(cl_uint));
     if (status != NGRID_OK) return status;
     cl_kernel at = sim->kernels->cell_of;
-    cl_int err = clSetKernelArg(at, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    cl_int err = clSetKernelArg(at, 0, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(at, 1, sizeof(cl_mem), &k->cell_of);
     err |= clSetKernelArg(at, 2, sizeof cells, &cells);
     err |= clSetKernelArg(at, 3, sizeof n, &n);
@@ -82,7 +79,7 @@ static int map_cells(ngrid_sim *sim, int phase) {
     return ngridi_enqueue(sim, at, cells, 0, phase);
 }
 
-int ngridi_completion_enqueue(ngrid_sim *sim) {
+int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st) {
     ngridi_completion *k = &sim->completion;
     if (k->owner_count == 0) return NGRID_OK;
     ngrid_context *ctx = sim->ctx;
@@ -94,10 +91,10 @@ int ngridi_completion_enqueue(ngrid_sim *sim) {
     cl_kernel add = sim->kernels->complete;
     cl_int err = CL_SUCCESS;
     cl_uint arg = 0;
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &sim->vel[sim->cur]);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &sim->force);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &sim->counts);
+    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->force);
+    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->counts);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->cell_of);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->owners);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->start);
@@ -108,7 +105,7 @@ int ngridi_completion_enqueue(ngrid_sim *sim) {
     err |= clSetKernelArg(add, arg++, sizeof window, &window);
     err |= clSetKernelArg(add, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
-    int status = map_cells(sim, NGRID_PHASE_GATHER);
+    int status = map_cells(sim, st, NGRID_PHASE_GATHER);
     return status == NGRID_OK ? ngridi_enqueue(sim, add, owners, 0, NGRID_PHASE_GATHER) : status;
 }
 
@@ -144,11 +141,11 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &k->found, (size_t)capacity * 3 * sizeof(cl_uint));
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &k->found_count, sizeof(cl_uint));
-    if (status == NGRID_OK) status = map_cells(sim, 0);
+    if (status == NGRID_OK) status = map_cells(sim, &sim->state, 0);
     /* The uniform grid orders a copy into the other record buffers: the
      * lattice stays as it is, and the search its kernels' own. */
-    int lattice = sim->cur;
-    if (status == NGRID_OK) status = ngridi_hash_organize(sim, 0);
+    ngridi_state ordered = sim->state;
+    if (status == NGRID_OK) status = ngridi_hash_organize(sim, &ordered, 0);
     if (status == NGRID_OK)
         status = cl_status(
             ctx,
@@ -160,9 +157,8 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
                                                 sizeof(cl_uint), bins, 0, NULL, NULL),
                            "clEnqueueWriteBuffer");
     if (status == NGRID_OK)
-        status = ngridi_hash_check(sim, k->cell_of, window, skin, k->bins, k->found, k->found_count,
-                                   capacity);
-    sim->cur = lattice;
+        status = ngridi_hash_check(sim, &ordered, k->cell_of, window, skin, k->bins, k->found,
+                                   k->found_count, capacity);
     if (status == NGRID_OK)
         status = cl_status(
             ctx,

@@ -3,7 +3,7 @@
  * every particle in a neighbouring cell is tested. */
 #include <math.h>
 
-#include "internal.h"
+#include "method.h"
 
 #define RADIX_BITS 8
 #define RADIX_BINS (1u << RADIX_BITS)
@@ -43,18 +43,15 @@ static uint32_t chunk_count(const ngrid_sim *sim) {
     return chunks ? chunks : 1;
 }
 
-void ngridi_hash_release(ngrid_sim *sim) {
+static void release(ngrid_sim *sim) {
     ngridi_hash_buffers *h = &sim->hash;
-    cl_mem *all[] = {&h->keys[0], &h->keys[1],    &h->vals[0], &h->vals[1],
-                     &h->hist,    &h->cell_first, &h->overlap};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-        if (*all[i]) clReleaseMemObject(*all[i]);
-        *all[i] = NULL;
-    }
+    cl_mem *const all[] = {&h->keys[0], &h->keys[1], &h->vals[0],
+                           &h->vals[1], &h->hist,    &h->cell_first};
+    ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     h->cell_capacity = 0;
 }
 
-int ngridi_hash_reserve(ngrid_sim *sim) {
+static int reserve(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     ngridi_hash_buffers *h = &sim->hash;
     ngridi_grid grid;
@@ -71,9 +68,6 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
     cl_mem *per_record[] = {&h->keys[0], &h->keys[1], &h->vals[0], &h->vals[1]};
     for (size_t i = 0; i < 4 && status == NGRID_OK; i++)
         status = ngridi_buffer_reserve(ctx, per_record[i], records);
-    if (status == NGRID_OK)
-        status =
-            ngridi_buffer_reserve(ctx, &h->overlap, (size_t)sim->cell_capacity * sizeof(cl_float));
     if (status == NGRID_OK)
         status =
             ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
@@ -115,17 +109,17 @@ static int radix_pass(ngrid_sim *sim, int in, uint32_t shift, int phase) {
     return status;
 }
 
-int ngridi_hash_organize(ngrid_sim *sim, int phase) {
+int ngridi_hash_organize(ngrid_sim *sim, ngridi_state *st, int phase) {
     ngrid_context *ctx = sim->ctx;
     const ngridi_kernels *k = sim->kernels;
     ngridi_hash_buffers *h = &sim->hash;
-    int status = ngridi_hash_reserve(sim);
+    int status = reserve(sim);
     if (status != NGRID_OK) return status;
     ngridi_grid grid;
     grid_shape(sim, &grid);
     cl_uint records = sim->cells, count = sim->particle_count, cells = grid.cell_count;
     cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(k->hash, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
+    err |= clSetKernelArg(k->hash, 0, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k->hash, 1, sizeof(cl_mem), &h->keys[0]);
     err |= clSetKernelArg(k->hash, 2, sizeof(cl_mem), &h->vals[0]);
     err |= clSetKernelArg(k->hash, 3, sizeof records, &records);
@@ -143,11 +137,11 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
         in = 1 - in;
     }
     if (status != NGRID_OK) return status;
-    int out = 1 - sim->cur;
-    err |= clSetKernelArg(k->reorder, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(k->reorder, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
-    err |= clSetKernelArg(k->reorder, 2, sizeof(cl_mem), &sim->pos[out]);
-    err |= clSetKernelArg(k->reorder, 3, sizeof(cl_mem), &sim->vel[out]);
+    int out = 1 - st->cur;
+    err |= clSetKernelArg(k->reorder, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k->reorder, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k->reorder, 2, sizeof(cl_mem), &st->pos[out]);
+    err |= clSetKernelArg(k->reorder, 3, sizeof(cl_mem), &st->vel[out]);
     err |= clSetKernelArg(k->reorder, 4, sizeof(cl_mem), &h->vals[in]);
     err |= clSetKernelArg(k->reorder, 5, sizeof records, &records);
     err |= clSetKernelArg(k->cell_ranges, 0, sizeof(cl_mem), &h->keys[in]);
@@ -157,11 +151,11 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
     NGRIDI_CL(ctx, err);
     status = ngridi_enqueue(sim, k->reorder, records, 0, phase);
     if (status != NGRID_OK) return status;
-    sim->cur = out;
+    st->cur = out;
     return ngridi_enqueue(sim, k->cell_ranges, (size_t)records + 1, 0, phase);
 }
 
-int ngridi_hash_collide(ngrid_sim *sim) {
+static int collide(ngrid_sim *sim, ngridi_state *st) {
     ngrid_context *ctx = sim->ctx;
     const ngridi_kernels *k = sim->kernels;
     ngridi_hash_buffers *h = &sim->hash;
@@ -173,11 +167,11 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     int lanes = ngridi_uses_lane_kernels(sim);
     cl_kernel c = lanes ? k->hash_collide_lanes : k->hash_collide;
     cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
-    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &sim->force);
-    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &sim->counts);
-    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &h->overlap);
+    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &st->force);
+    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &st->counts);
+    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &st->overlap);
     err |= clSetKernelArg(c, 5, sizeof(cl_mem), &h->cell_first);
     err |= clSetKernelArg(c, 6, sizeof records, &records);
     err |= clSetKernelArg(c, 7, sizeof grid, &grid);
@@ -188,8 +182,8 @@ int ngridi_hash_collide(ngrid_sim *sim) {
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }
 
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float skin, cl_mem bins,
-                      cl_mem found, cl_mem found_count, cl_uint capacity) {
+int ngridi_hash_check(ngrid_sim *sim, const ngridi_state *st, cl_mem cell_of, const int window[3],
+                      float skin, cl_mem bins, cl_mem found, cl_mem found_count, cl_uint capacity) {
     ngrid_context *ctx = sim->ctx;
     cl_kernel k = sim->kernels->hash_check;
     ngridi_grid grid;
@@ -199,7 +193,7 @@ int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float
     cl_uint records = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1];
     cl_int4 edge = {{window[0], window[1], window[2], 0}};
     cl_uint arg = 0;
-    cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->pos[sim->cur]);
+    cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
     err |= clSetKernelArg(k, arg++, sizeof records, &records);
     err |= clSetKernelArg(k, arg++, sizeof grid, &grid);
@@ -217,3 +211,20 @@ int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float
     /* A work-group shares one local histogram: as many as the lane kernels'. */
     return ngridi_enqueue(sim, k, records, ngridi_lane_group(ctx, k), 0);
 }
+
+static int search(ngrid_sim *sim, ngridi_state *st) {
+    int status = ngridi_hash_organize(sim, st, NGRID_PHASE_ORGANIZE);
+    return status == NGRID_OK ? collide(sim, st) : status;
+}
+
+const ngridi_method ngridi_uniform_grid = {
+    .id = NGRID_METHOD_UNIFORM_GRID,
+    .name = "ug",
+    .exact = 1,
+    .keeps_lattice_order = 0, /* the records end in cell order */
+    /* Its lanes walk cell ranges of different lengths, so more of them
+     * idle: 16 lanes measured slower than 8 (data/bench/NOTES.md, "Tuning constants"). */
+    .max_lane_width = 8,
+    .search = search,
+    .release = release,
+};

@@ -88,14 +88,26 @@ typedef struct ngridi_hash_buffers {
     cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
     cl_mem hist;             /* RADIX_BINS x chunks */
     cl_mem cell_first;       /* first record of each cell, cell_count + 1 entries */
-    cl_mem overlap;          /* deepest overlap per record, for the metrics */
     uint32_t cell_capacity;  /* cells the range buffers hold */
     uint32_t chunks;
 } ngridi_hash_buffers;
 
-/* Scratch of ngrid_sim_measure: a copy of the state to run searches on. */
+/* The particles on the device: what a search reads and writes. The sim
+ * holds one; ngrid_sim_measure's probe another, a copy that its searches
+ * may reorder and overwrite while the sim's stays as it was. */
+typedef struct ngridi_state {
+    cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid's reorder target */
+    int cur;               /* which of pos/vel holds the records */
+    cl_mem force;          /* contact impulse per record, from the search */
+    cl_mem counts;         /* contacts per particle, id order */
+    cl_mem overlap;        /* deepest overlap per record (exact searches), for the metrics */
+    cl_mem sort_flags;     /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
+    int lattice_valid;     /* records are in lattice order (not after the uniform grid) */
+} ngridi_state;
+
+/* Scratch of ngrid_sim_measure: a state to run searches on. */
 typedef struct ngridi_probe_buffers {
-    cl_mem pos[2], vel[2], force, counts, sort_flags;
+    ngridi_state state;
     cl_mem by_id[2]; /* impulses in id order: the method's, the exact one's */
     cl_mem values, partials;
 } ngridi_probe_buffers;
@@ -202,23 +214,18 @@ struct ngrid_sim {
     uint32_t cells;         /* lattice[0] * lattice[1] * lattice[2]: the records in use */
     uint32_t cell_capacity; /* records the buffers hold: every shape fits (lattice.c) */
 
-    cl_mem pos[2], vel[2]; /* records; the other pair is the uniform grid reorder target */
-    int cur;               /* which of pos/vel holds the state */
-    cl_mem force;          /* contact impulse per lattice cell, from the gather */
-    cl_mem soa;            /* NGRIDI_SOA_ARRAYS arrays of soa_stride floats (cl/ngrid_gather.cl) */
-    uint32_t soa_stride;   /* cells + 2 NGRIDI_ROW_PAD */
-    cl_mem counts;         /* contacts per particle, id order */
-    cl_mem staging_pos;    /* count*dims floats in id order, for read/write */
+    ngridi_state state;
+    cl_mem soa;          /* NGRIDI_SOA_ARRAYS arrays of soa_stride floats (cl/ngrid_gather.cl) */
+    uint32_t soa_stride; /* cells + 2 NGRIDI_ROW_PAD */
+    cl_mem staging_pos;  /* count*dims floats in id order, for read/write */
     cl_mem staging_vel;
     uint32_t sort_line_cap; /* test hook: 0 = as local memory allows */
     int sort_path;          /* test hook: NGRIDI_SORT_PATH_* */
     int gather_path;        /* test hook: NGRIDI_GATHER_PATH_* */
     cl_mem sort_changed;    /* one uint: set by a sort pass that moved anything */
-    cl_mem sort_flags;      /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
-    int lattice_valid;      /* records are in lattice order (not after the uniform grid) */
     int window[3];          /* the gather's radius per axis (z 0 in 2D); NG_RADIUS the largest */
     int verlet_started;     /* VERLET's opening half kick is done */
-    int sort_rounds;        /* rounds the last sort_until_sorted took */
+    int sort_rounds;        /* rounds the last sort_until_sorted took (test_shape reads it) */
 
     ngridi_hash_buffers hash;
     ngridi_probe_buffers probe;
@@ -276,17 +283,53 @@ int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_wi
                        const ngridi_kernels **out);
 void ngridi_program_cache_release(ngrid_context *ctx);
 
-/* ---- simulation internals (sim.c) ---- */
-
+/* The physics parameters as the kernels take them (params.c). */
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out);
+
+/* ---- device plumbing (device.c) ---- */
+
 /* Creates *buf (bytes, read-write) unless it exists; OUT_OF_MEMORY past the
  * device's largest allocation. */
 int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes);
+/* Releases the buffers that exist and clears every pointer. */
+void ngridi_buffers_release(cl_mem *const *buffers, size_t count);
 /* Enqueues a 1D kernel over `items` work-items (rounded up to `local`; 0 lets
  * the runtime choose) and files its event under `phase` (0: none) when the
- * step is being recorded. */
+ * step is being recorded, or timed for the recall check's costs. */
 int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase);
+/* Drops the events the last recorded step kept per phase. */
+void ngridi_step_events_release(ngrid_sim *sim);
+/* Device ms from the start of first to the end of last (0 without first). */
+int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms);
+/* The largest work-group the kernel may run (at least 1). */
+size_t ngridi_work_group_limit(ngrid_context *ctx, cl_kernel kernel);
 
+/* ---- device states (state.c) ---- */
+
+/* Creates a state's record, force, count and sort-flag buffers (overlap
+ * comes with the first exact search). */
+int ngridi_state_reserve(ngrid_sim *sim, ngridi_state *st);
+int ngridi_state_reserve_overlap(ngrid_sim *sim, ngridi_state *st);
+void ngridi_state_release(ngridi_state *st);
+/* Enqueues a copy of from's records and sort flags into to's first pair. */
+int ngridi_state_copy(ngrid_sim *sim, const ngridi_state *from, ngridi_state *to);
+
+/* ---- kernel variants (variant.c) ---- */
+
+/* Build options of the kernel variant for iparam and window. */
+void ngridi_variant_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                            char *buf, size_t cap);
+/* The variant iparam and window call for, built on first use. */
+int ngridi_variant_select(ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                          const ngridi_kernels **out);
+/* Makes iparam, window and their variant (from ngridi_variant_select) the
+ * sim's: after every other step that could fail, so a refused change leaves
+ * the sim as it was. */
+void ngridi_variant_commit(ngrid_sim *sim, const int64_t *iparam, const int window[3],
+                           const ngridi_kernels *kernels);
+/* NG_ROW_WIDTH of the variant iparam calls for: the context's row width,
+ * capped by the method's max_lane_width (method.h). */
+uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam);
 /* Sets the window's radius per axis (each 0..NGRIDI_MAX_RADIUS, the largest
  * >= 1, z 0 in 2D), selecting its kernel variant; NG_RADIUS reads the
  * largest. */
@@ -346,12 +389,9 @@ int ngridi_window_largest(const int window[3]);
 #define NGRIDI_CHECK_SAMPLES 4096           /* particles whose exact contacts a check finds */
 /* The completion also lists the pairs outside the window within this many
  * R of touching, so that contacts forming before the next check are
- * completed too (measured, windows alone: the falling layer's penetration
- * 1.72 R without, 0.79 R with 0.5 R, the uniform grid's 0.81; two blocks
- * thrown together 1.02 R, the uniform grid's 1.01). Only pairs in
- * neighbouring cells of the check's grid (2R wide) are seen: most of the
- * skin's shell. A dense pile's second shell of neighbours sits 0.83 R away:
- * a skin past that lists them all. */
+ * completed too (the value: data/bench/NOTES.md, "Tuning constants"). Only
+ * pairs in neighbouring cells of the check's grid (2R wide) are seen: most
+ * of the skin's shell. */
 #define NGRIDI_CHECK_SKIN 0.5
 
 /* Whether checks run: the neighborhood grid with LATTICE_AUTO or a recall target. */
@@ -375,13 +415,8 @@ void ngridi_check_destroy(ngrid_sim *sim);
 /* The k-th smallest of v[0..count) by selection (v is reordered): linear on
  * average, where a sort would be n log n, for a percentile. */
 float ngridi_select_kth(float *v, uint32_t count, uint32_t k);
-/* Device ms from the start of first to the end of last (0 without first). */
-int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms);
-/* The method the step's search runs: the uniform grid while the neighborhood
- * grid falls back to it, else NGRID_PARAM_METHOD. */
-int ngridi_search_method(const ngrid_sim *sim);
 
-/* ---- neighborhood grid (ngrid_method.c) ---- */
+/* ---- the neighborhood grid's lattice order (ngrid_sort.c) ---- */
 
 /* The shape NGRID_PARAM_LATTICE asks for, given positions by id. */
 void ngridi_ng_wanted_shape(const ngrid_sim *sim, const float *pos, uint32_t shape[3]);
@@ -390,39 +425,23 @@ void ngridi_ng_wanted_shape(const ngrid_sim *sim, const float *pos, uint32_t sha
  * sentinels into its spare cells; then confirms the order with the full sort. */
 int ngridi_ng_upload_placed(ngrid_sim *sim, const float *pos, const float *vel,
                             const uint32_t shape[3], const uint32_t *id_of_cell);
-/* Organizes the lattice for the gather as NGRID_PARAM_SORT says. */
-int ngridi_ng_organize(ngrid_sim *sim);
+/* Orders st's lattice for the gather as NGRID_PARAM_SORT says (sorted
+ * again first when the last search left it out of lattice order). */
+int ngridi_ng_sort(ngrid_sim *sim, ngridi_state *st);
 /* Rounds until a round changes nothing (at most NGRIDI_MAX_SORT_ROUNDS;
  * reads a device flag after each): after a scene load or a state write. */
-int ngridi_ng_sort_until_sorted(ngrid_sim *sim);
+int ngridi_ng_sort_until_sorted(ngrid_sim *sim, ngridi_state *st);
 #define NGRIDI_MAX_SORT_ROUNDS 256
-/* Gathers and collides into sim->force and sim->counts. */
-int ngridi_ng_gather(ngrid_sim *sim);
-/* NG_ROW_WIDTH of the variant iparam calls for: the context's row width, at
- * most 8 for the uniform grid. */
-uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam);
-/* Build options of the kernel variant for iparam and window. */
-void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
-                             char *buf, size_t cap);
 
-/* ---- uniform grid (hash_method.c) and brute force (brute_method.c) ---- */
+/* ---- the uniform grid's cell order (hash_method.c) ---- */
 
-/* Hash, stable radix sort and cell ranges; the state ends in cell order. */
-int ngridi_hash_organize(ngrid_sim *sim, int phase);
-/* 27-cell collide into sim->force, sim->counts and the overlap buffer. */
-int ngridi_hash_collide(ngrid_sim *sim);
+/* Hash, stable radix sort and cell ranges; st's records end in cell order
+ * (in its other pair of buffers). */
+int ngridi_hash_organize(ngrid_sim *sim, ngridi_state *st, int phase);
 /* On records ngridi_hash_organize ordered: the recall check's kernel
  * (ngrid_hash_check in cl/hash.cl), cell_of mapping ids to the lattice. */
-int ngridi_hash_check(ngrid_sim *sim, cl_mem cell_of, const int window[3], float skin, cl_mem bins,
-                      cl_mem found, cl_mem found_count, cl_uint capacity);
-/* All pairs into sim->force, sim->counts and the overlap buffer. */
-int ngridi_brute_collide(ngrid_sim *sim);
-/* Allocates the uniform grid's buffers if they are missing. */
-int ngridi_hash_reserve(ngrid_sim *sim);
-void ngridi_hash_release(ngrid_sim *sim);
-
-/* Organize + gather of `method` on the sim's current buffers. */
-int ngridi_method_search(ngrid_sim *sim, int method);
+int ngridi_hash_check(ngrid_sim *sim, const ngridi_state *st, cl_mem cell_of, const int window[3],
+                      float skin, cl_mem bins, cl_mem found, cl_mem found_count, cl_uint capacity);
 
 /* ---- metrics (metrics.c) ---- */
 
@@ -433,7 +452,7 @@ void ngridi_probe_release(ngrid_sim *sim);
  * pair); enqueue adds them after a gather; clear drops them. */
 int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t *start,
                           uint32_t owner_count, const uint32_t *partners);
-int ngridi_completion_enqueue(ngrid_sim *sim);
+int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st);
 /* The exact contacts of every particle, found on the device by the uniform
  * grid without disturbing the lattice: hist gets their number by per-axis
  * lattice offset (NGRIDI_CHECK_HISTOGRAM bins), and *found (malloc'ed, the
@@ -488,12 +507,11 @@ enum {
 #define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 16 + 1)
 
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
- * ngrid_hash_collide_lanes). PoCL keeps each work-item's private temporaries
- * for a whole group (up to 4096 work-items by default) on one thread's
- * stack: an unrolled r = 4 window overflowed it (window rows now unroll up
- * to r = 3 only). 64 bounds that, at no measured cost. */
+ * ngrid_hash_collide_lanes): PoCL keeps a whole group's private
+ * temporaries on one thread's stack, which a large group overflows
+ * (data/bench/NOTES.md, "Tuning constants"). */
 #define NGRIDI_LANE_GROUP 64
-/* NGRIDI_LANE_GROUP, or less where the kernel allows less. */
+/* NGRIDI_LANE_GROUP, or less where the kernel allows less (device.c). */
 size_t ngridi_lane_group(ngrid_context *ctx, cl_kernel kernel);
 
 /* Which kernel runs the neighborhood grid's gather, and the uniform grid's
@@ -515,7 +533,8 @@ void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
 /* Whether the vector-lane kernels run (ngrid_gather_rows, within its radius
- * cap, and ngrid_hash_collide_lanes): the gather path resolved, spheres. */
+ * cap, and ngrid_hash_collide_lanes): the gather path resolved, spheres
+ * (variant.c). */
 int ngridi_uses_lane_kernels(const ngrid_sim *sim);
 /* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
  * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */

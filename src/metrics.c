@@ -5,7 +5,7 @@
 #include <math.h>
 #include <stdlib.h>
 
-#include "internal.h"
+#include "method.h"
 
 #define REDUCE_GROUP 256
 
@@ -18,18 +18,9 @@ static size_t reduce_groups(size_t count) { return (count + REDUCE_GROUP - 1) / 
 static int probe_reserve(ngrid_sim *sim) {
     ngrid_context *ctx = sim->ctx;
     ngridi_probe_buffers *b = &sim->probe;
-    size_t records = (size_t)sim->cell_capacity * 4 * sizeof(cl_float);
     size_t by_id = (size_t)sim->particle_count * 4 * sizeof(cl_float);
     size_t values = (size_t)sim->cell_capacity * 2; /* >= 2 per particle for the force error */
-    int status = NGRID_OK;
-    cl_mem *per_record[] = {&b->pos[0], &b->pos[1], &b->vel[0], &b->vel[1], &b->force};
-    for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
-        status = ngridi_buffer_reserve(ctx, per_record[i], records);
-    if (status == NGRID_OK)
-        status =
-            ngridi_buffer_reserve(ctx, &b->counts, (size_t)sim->particle_count * sizeof(cl_uint));
-    if (status == NGRID_OK)
-        status = ngridi_buffer_reserve(ctx, &b->sort_flags, 3 * sizeof(cl_uint));
+    int status = ngridi_state_reserve(sim, &b->state);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &b->by_id[0], by_id);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &b->by_id[1], by_id);
     if (status == NGRID_OK)
@@ -42,13 +33,9 @@ static int probe_reserve(ngrid_sim *sim) {
 
 void ngridi_probe_release(ngrid_sim *sim) {
     ngridi_probe_buffers *b = &sim->probe;
-    cl_mem *all[] = {&b->pos[0], &b->pos[1],   &b->vel[0],    &b->vel[1],
-                     &b->force,  &b->counts,   &b->by_id[0],  &b->by_id[1],
-                     &b->values, &b->partials, &b->sort_flags};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-        if (*all[i]) clReleaseMemObject(*all[i]);
-        *all[i] = NULL;
-    }
+    ngridi_state_release(&b->state);
+    cl_mem *const all[] = {&b->by_id[0], &b->by_id[1], &b->values, &b->partials};
+    ngridi_buffers_release(all, sizeof all / sizeof all[0]);
 }
 
 /* Sums (or maxima) of `stride` interleaved series of `count` values each. */
@@ -87,32 +74,18 @@ static int reduce(ngrid_sim *sim, cl_mem values, uint32_t count, uint32_t stride
     return NGRID_OK;
 }
 
-/* Runs `method`'s search on a copy of the state, leaving the state as it
- * was: its contact total, its impulses in id order (by_id may be NULL). */
+/* Runs `method`'s search on the probe, a copy of the state (which stays as
+ * it was): its contact total, its impulses in id order (by_id may be NULL). */
 static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_id) {
     ngrid_context *ctx = sim->ctx;
     ngridi_probe_buffers *b = &sim->probe;
-    size_t bytes = (size_t)sim->cells * 4 * sizeof(cl_float);
-    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->pos[sim->cur], b->pos[0], 0, 0, bytes, 0,
-                                       NULL, NULL));
-    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->vel[sim->cur], b->vel[0], 0, 0, bytes, 0,
-                                       NULL, NULL));
-    NGRIDI_CL(ctx, clEnqueueCopyBuffer(ctx->queue, sim->sort_flags, b->sort_flags, 0, 0,
-                                       3 * sizeof(cl_uint), 0, NULL, NULL));
-    ngrid_sim saved = *sim;
-    sim->sort_flags = b->sort_flags;
-    sim->pos[0] = b->pos[0];
-    sim->pos[1] = b->pos[1];
-    sim->vel[0] = b->vel[0];
-    sim->vel[1] = b->vel[1];
-    sim->cur = 0;
-    sim->force = b->force;
-    sim->counts = b->counts;
-    int status = ngridi_method_search(sim, method);
+    ngridi_state *probe = &b->state;
+    int status = ngridi_state_copy(sim, &sim->state, probe);
+    if (status == NGRID_OK) status = ngridi_method_search(sim, probe, method);
     cl_uint records = sim->cells, n = sim->particle_count;
     if (status == NGRID_OK && contacts) {
         cl_kernel k = sim->kernels->counts_values;
-        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &b->counts);
+        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &probe->counts);
         err |= clSetKernelArg(k, 1, sizeof(cl_mem), &b->values);
         err |= clSetKernelArg(k, 2, sizeof n, &n);
         status = err == CL_SUCCESS ? ngridi_enqueue(sim, k, n, 0, 0)
@@ -121,23 +94,14 @@ static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_
     }
     if (status == NGRID_OK && by_id) {
         cl_kernel k = sim->kernels->scatter_by_id;
-        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-        err |= clSetKernelArg(k, 1, sizeof(cl_mem), &b->force);
+        cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &probe->pos[probe->cur]);
+        err |= clSetKernelArg(k, 1, sizeof(cl_mem), &probe->force);
         err |= clSetKernelArg(k, 2, sizeof(cl_mem), &by_id);
         err |= clSetKernelArg(k, 3, sizeof records, &records);
         err |= clSetKernelArg(k, 4, sizeof n, &n);
         status = err == CL_SUCCESS ? ngridi_enqueue(sim, k, records, 0, 0)
                                    : ngridi_fail_cl(ctx, err, "clSetKernelArg(scatter_by_id)");
     }
-    sim->pos[0] = saved.pos[0];
-    sim->pos[1] = saved.pos[1];
-    sim->vel[0] = saved.vel[0];
-    sim->vel[1] = saved.vel[1];
-    sim->cur = saved.cur;
-    sim->force = saved.force;
-    sim->counts = saved.counts;
-    sim->sort_flags = saved.sort_flags;
-    sim->lattice_valid = saved.lattice_valid;
     return status;
 }
 
@@ -148,8 +112,8 @@ static int state_sum(ngrid_sim *sim, int which, double *value) {
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells, metric = (cl_uint)which;
     cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]);
-    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]);
+    err |= clSetKernelArg(k, 0, sizeof(cl_mem), &sim->state.pos[sim->state.cur]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &sim->state.vel[sim->state.cur]);
     err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->probe.values);
     err |= clSetKernelArg(k, 3, sizeof records, &records);
     err |= clSetKernelArg(k, 4, sizeof metric, &metric);
@@ -163,7 +127,7 @@ static int state_sum(ngrid_sim *sim, int which, double *value) {
 static int contact_recall(ngrid_sim *sim, int method, double *value) {
     double found = 0.0, exact = 0.0;
     int status = probe_search(sim, method, &found, NULL);
-    if (status == NGRID_OK) status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, &exact, NULL);
+    if (status == NGRID_OK) status = probe_search(sim, ngridi_method_reference()->id, &exact, NULL);
     if (status != NGRID_OK) return status;
     NGRIDI_FAIL_IF(sim->ctx, exact == 0.0, NGRID_ERR_INVALID_ARG,
                    "measure: the state has no contacts, so contact recall is undefined");
@@ -175,7 +139,7 @@ static int force_error(ngrid_sim *sim, int method, double *value) {
     ngridi_probe_buffers *b = &sim->probe;
     int status = probe_search(sim, method, NULL, b->by_id[0]);
     if (status == NGRID_OK)
-        status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, NULL, b->by_id[1]);
+        status = probe_search(sim, ngridi_method_reference()->id, NULL, b->by_id[1]);
     if (status != NGRID_OK) return status;
     cl_kernel k = sim->kernels->force_error_values;
     cl_uint n = sim->particle_count;
@@ -195,10 +159,10 @@ static int force_error(ngrid_sim *sim, int method, double *value) {
 }
 
 static int max_penetration(ngrid_sim *sim, double *value) {
-    int status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, NULL, NULL);
+    int status = probe_search(sim, ngridi_method_reference()->id, NULL, NULL);
     double deepest = 0.0;
     if (status == NGRID_OK)
-        status = reduce(sim, sim->hash.overlap, sim->cells, 1, REDUCE_MAX, &deepest);
+        status = reduce(sim, sim->probe.state.overlap, sim->cells, 1, REDUCE_MAX, &deepest);
     if (status != NGRID_OK) return status;
     *value = deepest / sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
     return NGRID_OK;
@@ -217,7 +181,7 @@ int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value) {
         return NGRID_OK;
     }
     if (metric == NGRID_METRIC_RECALL_ESTIMATE) {
-        if (method != NGRID_METHOD_NEIGHBORHOOD_GRID || sim->check.fallback) {
+        if (ngridi_method_of(method)->exact || sim->check.fallback) {
             *value = 1.0; /* an exact search runs */
             return NGRID_OK;
         }
@@ -231,8 +195,8 @@ int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value) {
     int status = probe_reserve(sim);
     if (status != NGRID_OK) return status;
     switch (metric) {
-    case NGRID_METRIC_CONTACT_RECALL: return contact_recall(sim, method, value);
-    case NGRID_METRIC_FORCE_ERROR: return force_error(sim, method, value);
+    case NGRID_METRIC_CONTACT_RECALL: return contact_recall(sim, ngridi_search_method(sim), value);
+    case NGRID_METRIC_FORCE_ERROR: return force_error(sim, ngridi_search_method(sim), value);
     case NGRID_METRIC_KINETIC_ENERGY: return state_sum(sim, VALUE_KINETIC, value);
     case NGRID_METRIC_TOTAL_ENERGY: return state_sum(sim, VALUE_TOTAL, value);
     case NGRID_METRIC_MAX_PENETRATION: return max_penetration(sim, value);

@@ -1,8 +1,9 @@
 /* The parameter table: kinds, bounds and defaults. */
 #include <math.h>
 #include <stddef.h>
+#include <string.h>
 
-#include "internal.h"
+#include "method.h"
 
 typedef struct param_info {
     int param;
@@ -13,7 +14,7 @@ typedef struct param_info {
 } param_info;
 
 static const param_info PARAMS[] = {
-    {NGRID_PARAM_METHOD, "METHOD", 1, 1, 3, NGRID_METHOD_NEIGHBORHOOD_GRID,
+    {NGRID_PARAM_METHOD, "METHOD", 1, 1, NGRIDI_METHOD_LAST, NGRID_METHOD_NEIGHBORHOOD_GRID,
      NGRID_METHOD_NEIGHBORHOOD_GRID},
     {NGRID_PARAM_NG_RADIUS, "NG_RADIUS", 1, 1, 8, 2, 2},
     {NGRID_PARAM_SORT, "SORT", 1, 1, 2, NGRID_SORT_FULL, NGRID_SORT_FULL},
@@ -90,4 +91,36 @@ int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) 
     NGRIDI_FAIL_IF(ctx, isnan(value) || value < info->lo || value > info->hi, NGRID_ERR_INVALID_ARG,
                    "parameter %s = %g is outside [%g, %g]", info->name, value, info->lo, info->hi);
     return NGRID_OK;
+}
+
+void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
+    const double *f = sim->fparam;
+#define F(name) ((float)f[NGRID_PARAM_##name - 200])
+    memset(out, 0, sizeof *out);
+    out->time_step = F(TIME_STEP);
+    out->radius = F(PARTICLE_RADIUS);
+    out->spring = F(SPRING);
+    out->damping = F(DAMPING);
+    out->shear = F(SHEAR);
+    out->attraction = F(ATTRACTION);
+    out->boundary_damping = F(BOUNDARY_DAMPING);
+    out->global_damping = F(GLOBAL_DAMPING);
+    out->gravity[0] = F(GRAVITY_X);
+    out->gravity[1] = F(GRAVITY_Y);
+    out->gravity[2] = sim->dims == 3 ? F(GRAVITY_Z) : 0.0f;
+    out->collider[0] = F(COLLIDER_X);
+    out->collider[1] = F(COLLIDER_Y);
+    out->collider[2] = sim->dims == 3 ? F(COLLIDER_Z) : 0.0f;
+    out->collider[3] = F(COLLIDER_RADIUS);
+    out->box_min = F(BOX_MIN);
+    out->box_max = F(BOX_MAX);
+    out->max_speed = F(MAX_SPEED);
+    out->particle_count = sim->particle_count;
+#undef F
+    int64_t integrator = sim->iparam[NGRID_PARAM_INTEGRATOR - 100];
+    out->kick = integrator == NGRID_INTEGRATOR_VERLET && !sim->verlet_started ? 0.5f : 1.0f;
+    out->walls = (uint32_t)sim->iparam[NGRID_PARAM_WALLS - 100];
+    out->integrator = (uint32_t)integrator;
+    out->shape = (uint32_t)sim->iparam[NGRID_PARAM_SHAPE - 100];
+    out->track_motion = sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL;
 }

@@ -110,13 +110,6 @@ int ngridi_check_enabled(const ngrid_sim *sim) {
             sim->fparam[NGRID_PARAM_RECALL_TARGET - 200] > 0.0);
 }
 
-int ngridi_search_method(const ngrid_sim *sim) {
-    int method = (int)sim->iparam[NGRID_PARAM_METHOD - 100];
-    if (method == NGRID_METHOD_NEIGHBORHOOD_GRID && sim->check.fallback)
-        return NGRID_METHOD_UNIFORM_GRID;
-    return method;
-}
-
 /* ---- exact contacts of the sample (host) ---- */
 
 /* Particles by bucket of a hashed grid of cells 2R wide. Each slot keeps
@@ -338,7 +331,7 @@ static int read_records(ngrid_sim *sim, check_scratch *s) {
     NGRIDI_FAIL_IF(ctx, !s->records || !s->pos, NGRID_ERR_OUT_OF_MEMORY,
                    "recall check: out of host memory");
     NGRIDI_CL(ctx,
-              clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0,
+              clEnqueueReadBuffer(ctx->queue, sim->state.pos[sim->state.cur], CL_TRUE, 0,
                                   (size_t)cells * 4 * sizeof(float), s->records, 0, NULL, NULL));
     scatter_by_id(s->records, s->records, cells, n, dims, s->pos);
     return NGRID_OK;
@@ -354,7 +347,7 @@ static int read_velocities(ngrid_sim *sim, check_scratch *s) {
         free(records);
         return ngridi_fail(ctx, NGRID_ERR_OUT_OF_MEMORY, "recall check: out of host memory");
     }
-    cl_int err = clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0,
+    cl_int err = clEnqueueReadBuffer(ctx->queue, sim->state.vel[sim->state.cur], CL_TRUE, 0,
                                      (size_t)cells * 4 * sizeof(float), records, 0, NULL, NULL);
     if (err == CL_SUCCESS) scatter_by_id(s->records, records, cells, n, dims, s->vel);
     free(records);
@@ -463,9 +456,8 @@ static check_choice choose(const ngrid_sim *sim, int valid, const ngridi_recall_
  * On the uniform grid, once its first interval is timed, the check only
  * asks whether a window would do again: after NGRIDI_FALLBACK_CHECK_EVERY
  * steps, then twice as long each time it stays, up to
- * NGRIDI_FALLBACK_CHECK_EVERY_MAX (measured: these checks, a fresh
- * placement on the host each, were 8% of the clustered pile's step at
- * 16,384 every 50 steps). */
+ * NGRIDI_FALLBACK_CHECK_EVERY_MAX: each is a fresh placement on the host
+ * (data/bench/NOTES.md, "Tuning constants"). */
 static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, int was_fallback,
                               const int window_before[3], double moved, uint64_t steps) {
     const ngridi_check *c = &sim->check;
@@ -512,7 +504,7 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
                      ngridi_recall_table *current, uint32_t shape[3], ngridi_recall_table *fresh,
                      const ngridi_recall_table **fresh_table) {
     uint32_t n = sim->particle_count;
-    int valid = sim->lattice_valid && !sim->check.fallback;
+    int valid = sim->state.lattice_valid && !sim->check.fallback;
     ngridi_ng_wanted_shape(sim, s->pos, shape);
     if (sample_current) {
         int status = sample_on_host(sim, s);
@@ -569,7 +561,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     double start = now_ms();
     check_scratch s;
     memset(&s, 0, sizeof s);
-    int valid = sim->lattice_valid && !c->fallback, was_fallback = c->fallback;
+    int valid = sim->state.lattice_valid && !c->fallback, was_fallback = c->fallback;
     int window_before[3];
     memcpy(window_before, sim->window, sizeof window_before);
     double target = sim->fparam[NGRID_PARAM_RECALL_TARGET - 200];
@@ -602,9 +594,7 @@ int ngridi_check_run(ngrid_sim *sim) {
          * the next check looks again. The lists hold what lay outside the
          * window checked: a fresh lattice, or a window not within that one,
          * is checked again at once, or its misses would go uncompleted for an
-         * interval (measured: the falling layer's penetration 0.77-1.79 R
-         * from run to run as least cost switched searches, the uniform
-         * grid's 0.81). */
+         * interval (data/bench/NOTES.md, "Tuning constants"). */
         ngridi_completion_clear(sim);
         int recheck = pick.replace || (found && !ngridi_window_within(window_before, pick.window));
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && recheck) {

@@ -3,103 +3,17 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "internal.h"
+#include "method.h"
 
 #define NGRID_SIM_CHECK(sim)                                                                       \
     do {                                                                                           \
         if (!(sim)) return NGRID_ERR_INVALID_ARG;                                                  \
     } while (0)
 
-void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
-    const double *f = sim->fparam;
-#define F(name) ((float)f[NGRID_PARAM_##name - 200])
-    memset(out, 0, sizeof *out);
-    out->time_step = F(TIME_STEP);
-    out->radius = F(PARTICLE_RADIUS);
-    out->spring = F(SPRING);
-    out->damping = F(DAMPING);
-    out->shear = F(SHEAR);
-    out->attraction = F(ATTRACTION);
-    out->boundary_damping = F(BOUNDARY_DAMPING);
-    out->global_damping = F(GLOBAL_DAMPING);
-    out->gravity[0] = F(GRAVITY_X);
-    out->gravity[1] = F(GRAVITY_Y);
-    out->gravity[2] = sim->dims == 3 ? F(GRAVITY_Z) : 0.0f;
-    out->collider[0] = F(COLLIDER_X);
-    out->collider[1] = F(COLLIDER_Y);
-    out->collider[2] = sim->dims == 3 ? F(COLLIDER_Z) : 0.0f;
-    out->collider[3] = F(COLLIDER_RADIUS);
-    out->box_min = F(BOX_MIN);
-    out->box_max = F(BOX_MAX);
-    out->max_speed = F(MAX_SPEED);
-    out->particle_count = sim->particle_count;
-#undef F
-    int64_t integrator = sim->iparam[NGRID_PARAM_INTEGRATOR - 100];
-    out->kick = integrator == NGRID_INTEGRATOR_VERLET && !sim->verlet_started ? 0.5f : 1.0f;
-    out->walls = (uint32_t)sim->iparam[NGRID_PARAM_WALLS - 100];
-    out->integrator = (uint32_t)integrator;
-    out->shape = (uint32_t)sim->iparam[NGRID_PARAM_SHAPE - 100];
-    out->track_motion = sim->iparam[NGRID_PARAM_SORT - 100] == NGRID_SORT_INCREMENTAL;
-}
-
-static void release_events(ngrid_sim *sim) {
-    for (int p = 0; p <= NGRIDI_PHASES; p++) {
-        if (sim->first_event[p]) clReleaseEvent(sim->first_event[p]);
-        if (sim->last_event[p]) clReleaseEvent(sim->last_event[p]);
-        sim->first_event[p] = sim->last_event[p] = NULL;
-    }
-}
-
-/* Keeps event as the span's last (and first, if none yet): one reference
- * for each slot it fills. */
-static void keep_span(cl_event *first, cl_event *last, cl_event event) {
-    if (!*first) {
-        clRetainEvent(event);
-        *first = event;
-    }
-    if (*last) clReleaseEvent(*last);
-    clRetainEvent(event);
-    *last = event;
-}
-
-int ngridi_enqueue(ngrid_sim *sim, cl_kernel kernel, size_t items, size_t local, int phase) {
-    ngrid_context *ctx = sim->ctx;
-    size_t global = local ? (items + local - 1) / local * local : items;
-    int record = sim->recording && phase > 0;
-    int timed = sim->check.timing && (phase == NGRID_PHASE_ORGANIZE || phase == NGRID_PHASE_GATHER);
-    cl_event event = NULL;
-    NGRIDI_CL(ctx,
-              clEnqueueNDRangeKernel(ctx->queue, kernel, 1, NULL, &global, local ? &local : NULL, 0,
-                                     NULL, record || timed ? &event : NULL));
-    if (record) keep_span(&sim->first_event[phase], &sim->last_event[phase], event);
-    if (timed) keep_span(&sim->check.timed_first, &sim->check.timed_last, event);
-    if (event) clReleaseEvent(event);
-    return NGRID_OK;
-}
-
-int ngridi_buffer_reserve(ngrid_context *ctx, cl_mem *buf, size_t bytes) {
-    if (*buf) return NGRID_OK;
-    cl_int err;
-    /* Checked here too, so a test's memory limit reaches lazy allocations. */
-    NGRIDI_FAIL_IF(
-        ctx, bytes > ctx->max_alloc_bytes || bytes > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
-        "a buffer of %zu bytes exceeds the device's memory (largest allocation %llu "
-        "bytes, global memory %llu bytes)",
-        bytes, (unsigned long long)ctx->max_alloc_bytes, (unsigned long long)ctx->global_mem_bytes);
-    *buf = clCreateBuffer(ctx->cl, CL_MEM_READ_WRITE, bytes, NULL, &err);
-    if (err != CL_SUCCESS) *buf = NULL;
-    NGRIDI_CL(ctx, err);
-    return NGRID_OK;
-}
-
 static void release_buffers(ngrid_sim *sim) {
-    cl_mem *all[] = {&sim->pos[0],       &sim->pos[1],     &sim->vel[0],      &sim->vel[1],
-                     &sim->force,        &sim->counts,     &sim->staging_pos, &sim->staging_vel,
-                     &sim->sort_changed, &sim->sort_flags, &sim->soa};
-    for (size_t i = 0; i < sizeof all / sizeof all[0]; i++) {
-        if (*all[i]) clReleaseMemObject(*all[i]);
-        *all[i] = NULL;
-    }
+    ngridi_state_release(&sim->state);
+    cl_mem *const all[] = {&sim->staging_pos, &sim->staging_vel, &sim->sort_changed, &sim->soa};
+    ngridi_buffers_release(all, sizeof all / sizeof all[0]);
 }
 
 static int create_buffers(ngrid_sim *sim) {
@@ -112,20 +26,11 @@ static int create_buffers(ngrid_sim *sim) {
     NGRIDI_FAIL_IF(ctx, total > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
                    "%u particles need %zu bytes of device memory; the device has %llu",
                    sim->particle_count, total, (unsigned long long)ctx->global_mem_bytes);
-    int status = NGRID_OK;
-    cl_mem *record_buffers[] = {&sim->pos[0], &sim->pos[1], &sim->vel[0], &sim->vel[1],
-                                &sim->force};
-    for (size_t i = 0; i < 5 && status == NGRID_OK; i++)
-        status = ngridi_buffer_reserve(ctx, record_buffers[i], records);
-    if (status == NGRID_OK)
-        status =
-            ngridi_buffer_reserve(ctx, &sim->counts, (size_t)sim->particle_count * sizeof(cl_uint));
+    int status = ngridi_state_reserve(sim, &sim->state);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &sim->staging_pos, staged);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &sim->staging_vel, staged);
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &sim->sort_changed, sizeof(cl_uint));
-    if (status == NGRID_OK)
-        status = ngridi_buffer_reserve(ctx, &sim->sort_flags, 3 * sizeof(cl_uint));
     if (status == NGRID_OK) {
         /* The padding around the cells stays +inf: never touching. */
         cl_float inf = (cl_float)INFINITY;
@@ -136,19 +41,11 @@ static int create_buffers(ngrid_sim *sim) {
     }
     if (status == NGRID_OK) {
         cl_uint zero = 0;
-        NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->counts, &zero, sizeof zero, 0,
+        NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, sim->state.counts, &zero, sizeof zero, 0,
                                            (size_t)sim->particle_count * sizeof(cl_uint), 0, NULL,
                                            NULL));
     }
     return status;
-}
-
-/* Resolves the kernel variant the parameters iparam call for. */
-static int select_kernels(ngrid_sim *sim, const int64_t *iparam, const int window[3],
-                          const ngridi_kernels **out) {
-    char options[NGRIDI_OPTIONS_CAP];
-    ngridi_ng_build_options(sim, iparam, window, options, sizeof options);
-    return ngridi_program_get(sim->ctx, options, ngridi_lane_width(sim->ctx, iparam), out);
 }
 
 static int load_scene(ngrid_sim *sim, int scene, uint64_t seed, int check);
@@ -175,7 +72,8 @@ int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
     sim->cell_capacity = ngridi_lattice_capacity(particle_count, dims);
     ngridi_window_of_radius((int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100], dims, sim->window);
     int status = create_buffers(sim);
-    if (status == NGRID_OK) status = select_kernels(sim, sim->iparam, sim->window, &sim->kernels);
+    if (status == NGRID_OK)
+        status = ngridi_variant_select(sim, sim->iparam, sim->window, &sim->kernels);
     if (status == NGRID_OK) status = load_scene(sim, NGRID_SCENE_PAPER, 0, 0);
     if (status != NGRID_OK) {
         ngrid_sim_destroy(sim);
@@ -188,11 +86,11 @@ int ngrid_sim_create(ngrid_context *ctx, uint32_t particle_count, uint32_t dims,
 void ngrid_sim_destroy(ngrid_sim *sim) {
     if (!sim) return;
     if (sim->ctx->queue) clFinish(sim->ctx->queue);
-    release_events(sim);
+    ngridi_step_events_release(sim);
     ngridi_check_destroy(sim);
     ngridi_completion_release(sim);
     release_buffers(sim);
-    ngridi_hash_release(sim);
+    ngridi_methods_release(sim);
     ngridi_probe_release(sim);
     free(sim);
 }
@@ -237,20 +135,18 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
     memcpy(window, sim->window, sizeof window);
     if (param == NGRID_PARAM_NG_RADIUS) ngridi_window_of_radius((int)value, sim->dims, window);
     const ngridi_kernels *kernels;
-    status = select_kernels(sim, next, window, &kernels);
+    status = ngridi_variant_select(sim, next, window, &kernels);
     if (status != NGRID_OK) return status;
     int64_t previous = sim->iparam[param - 100];
     /* The incremental passes trust the flags only the incremental variant
      * keeps: a change of sort makes the next passes look. */
     if (param == NGRID_PARAM_SORT && value != previous) {
         static const cl_uint dirty[3] = {1, 1, 1};
-        NGRIDI_CL(sim->ctx, clEnqueueWriteBuffer(sim->ctx->queue, sim->sort_flags, CL_TRUE, 0,
+        NGRIDI_CL(sim->ctx, clEnqueueWriteBuffer(sim->ctx->queue, sim->state.sort_flags, CL_TRUE, 0,
                                                  sizeof dirty, dirty, 0, NULL, NULL));
     }
     if (param == NGRID_PARAM_INTEGRATOR && value != previous) sim->verlet_started = 0;
-    memcpy(sim->iparam, next, sizeof next);
-    memcpy(sim->window, window, sizeof window);
-    sim->kernels = kernels;
+    ngridi_variant_commit(sim, next, window, kernels);
     /* With a recall target, a window set by hand is checked at the next
      * step: the completion's lists were taken for the one before. */
     if (param == NGRID_PARAM_NG_RADIUS && value != previous &&
@@ -262,20 +158,6 @@ int ngrid_sim_set_param_i(ngrid_sim *sim, int param, int64_t value) {
         sim->check.fallback = 0;
     }
     if (param == NGRID_PARAM_LATTICE && value != previous) return replace_lattice(sim);
-    return NGRID_OK;
-}
-
-int ngridi_sim_set_window(ngrid_sim *sim, const int window[3]) {
-    if (!memcmp(window, sim->window, sizeof sim->window)) return NGRID_OK;
-    int64_t next[NGRIDI_IPARAMS];
-    memcpy(next, sim->iparam, sizeof next);
-    next[NGRID_PARAM_NG_RADIUS - 100] = ngridi_window_largest(window);
-    const ngridi_kernels *kernels;
-    int status = select_kernels(sim, next, window, &kernels);
-    if (status != NGRID_OK) return status;
-    memcpy(sim->iparam, next, sizeof next);
-    memcpy(sim->window, window, sizeof sim->window);
-    sim->kernels = kernels;
     return NGRID_OK;
 }
 
@@ -295,13 +177,12 @@ int ngrid_sim_set_param_f(ngrid_sim *sim, int param, double value) {
     if (param == NGRID_PARAM_RECALL_TARGET && value <= 0.0)
         ngridi_window_of_radius((int)sim->iparam[NGRID_PARAM_NG_RADIUS - 100], sim->dims, window);
     const ngridi_kernels *kernels;
-    status = select_kernels(sim, sim->iparam, window, &kernels);
+    status = ngridi_variant_select(sim, sim->iparam, window, &kernels);
     if (status != NGRID_OK) {
         sim->fparam[param - 200] = previous;
         return status;
     }
-    memcpy(sim->window, window, sizeof window);
-    sim->kernels = kernels;
+    ngridi_variant_commit(sim, sim->iparam, window, kernels);
     if (param == NGRID_PARAM_RECALL_TARGET && value != previous) {
         sim->check.next_step = sim->steps_done;
         if (value <= 0.0) sim->check.fallback = 0; /* the fixed window runs */
@@ -342,13 +223,13 @@ static int place_staged(ngrid_sim *sim, int has_vel) {
     cl_uint cells = sim->cells, count = sim->particle_count, vel_flag = (cl_uint)has_vel;
     NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->staging_pos));
     NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->staging_vel));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->pos[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->state.pos[sim->state.cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->state.vel[sim->state.cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
     NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof count, &count));
     NGRIDI_CL(ctx, clSetKernelArg(k, 6, sizeof vel_flag, &vel_flag));
     int status = ngridi_enqueue(sim, k, cells, 0, 0);
-    if (status == NGRID_OK) status = ngridi_ng_sort_until_sorted(sim);
+    if (status == NGRID_OK) status = ngridi_ng_sort_until_sorted(sim, &sim->state);
     sim->verlet_started = 0;
     return status;
 }
@@ -420,8 +301,8 @@ int ngrid_sim_read_state(ngrid_sim *sim, float *pos, float *vel, size_t count) {
                    sim->particle_count);
     cl_kernel k = sim->kernels->extract;
     cl_uint cells = sim->cells, n = sim->particle_count;
-    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->state.pos[sim->state.cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->state.vel[sim->state.cur]));
     NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->staging_pos));
     NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->staging_vel));
     NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
@@ -469,30 +350,15 @@ static int integrate(ngrid_sim *sim) {
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint cells = sim->cells;
-    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->pos[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->vel[sim->cur]));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->force));
-    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->sort_flags));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 0, sizeof(cl_mem), &sim->state.pos[sim->state.cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &sim->state.vel[sim->state.cur]));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &sim->state.force));
+    NGRIDI_CL(ctx, clSetKernelArg(k, 3, sizeof(cl_mem), &sim->state.sort_flags));
     NGRIDI_CL(ctx, clSetKernelArg(k, 4, sizeof cells, &cells));
     NGRIDI_CL(ctx, clSetKernelArg(k, 5, sizeof phys, &phys));
     int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
     if (status == NGRID_OK) sim->verlet_started = 1;
     return status;
-}
-
-int ngridi_method_search(ngrid_sim *sim, int method) {
-    if (method == NGRID_METHOD_NEIGHBORHOOD_GRID) method = ngridi_search_method(sim);
-    int status;
-    switch (method) {
-    case NGRID_METHOD_UNIFORM_GRID:
-        status = ngridi_hash_organize(sim, NGRID_PHASE_ORGANIZE);
-        sim->lattice_valid = 0;
-        return status == NGRID_OK ? ngridi_hash_collide(sim) : status;
-    case NGRID_METHOD_BRUTE_FORCE: return ngridi_brute_collide(sim);
-    default:
-        status = ngridi_ng_organize(sim);
-        return status == NGRID_OK ? ngridi_ng_gather(sim) : status;
-    }
 }
 
 int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
@@ -506,7 +372,7 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
             if (status != NGRID_OK) return status;
         }
         sim->recording = s + 1 == steps && sim->iparam[NGRID_PARAM_TIMINGS - 100];
-        if (sim->recording) release_events(sim);
+        if (sim->recording) ngridi_step_events_release(sim);
         /* The step before a check is timed, so the check knows what its
          * search costs (NGRID_PARAM_LEAST_COST). */
         sim->check.timing =
@@ -516,7 +382,7 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
             sim->check.timed_method = ngridi_search_method(sim);
             memcpy(sim->check.timed_window, sim->window, sizeof sim->window);
         }
-        int status = ngridi_method_search(sim, method);
+        int status = ngridi_method_search(sim, &sim->state, ngridi_search_method(sim));
         sim->check.timing = 0;
         if (status == NGRID_OK) status = integrate(sim);
         sim->recording = 0;
@@ -541,20 +407,8 @@ int ngrid_sim_read_contact_counts(ngrid_sim *sim, uint32_t *counts, size_t count
     NGRIDI_FAIL_IF(ctx, count != sim->particle_count, NGRID_ERR_INVALID_ARG,
                    "read_contact_counts: count %zu differs from the particle count %u", count,
                    sim->particle_count);
-    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->counts, CL_TRUE, 0,
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->state.counts, CL_TRUE, 0,
                                        count * sizeof(uint32_t), counts, 0, NULL, NULL));
-    return NGRID_OK;
-}
-
-int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms) {
-    *ms = 0.0;
-    if (!first) return NGRID_OK;
-    cl_ulong start = 0, end = 0;
-    NGRIDI_CL(ctx, clWaitForEvents(1, &last));
-    NGRIDI_CL(ctx, clGetEventProfilingInfo(first, CL_PROFILING_COMMAND_START, sizeof start, &start,
-                                           NULL));
-    NGRIDI_CL(ctx, clGetEventProfilingInfo(last, CL_PROFILING_COMMAND_END, sizeof end, &end, NULL));
-    *ms = end > start ? (double)(end - start) * 1e-6 : 0.0;
     return NGRID_OK;
 }
 
@@ -614,11 +468,11 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
     NGRIDI_FAIL_IF(ctx, !pos4 || cells != sim->cells, NGRID_ERR_INVALID_ARG,
                    "read_lattice: need %u cells", sim->cells);
     size_t bytes = cells * 4 * sizeof(float);
-    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->pos[sim->cur], CL_TRUE, 0, bytes, pos4, 0,
-                                       NULL, NULL));
+    NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->state.pos[sim->state.cur], CL_TRUE, 0,
+                                       bytes, pos4, 0, NULL, NULL));
     if (vel4)
-        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->vel[sim->cur], CL_TRUE, 0, bytes, vel4,
-                                           0, NULL, NULL));
+        NGRIDI_CL(ctx, clEnqueueReadBuffer(ctx->queue, sim->state.vel[sim->state.cur], CL_TRUE, 0,
+                                           bytes, vel4, 0, NULL, NULL));
     return NGRID_OK;
 }
 
@@ -632,14 +486,4 @@ void ngridi_sim_set_sort_path(ngrid_sim *sim, int path) {
 
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path) {
     if (sim) sim->gather_path = path;
-}
-
-/* The vector-lane kernels pay where the per-cell and per-record kernels stay
- * scalar (PoCL on CPUs); they have the sphere narrow phase only. */
-int ngridi_uses_lane_kernels(const ngrid_sim *sim) {
-    int path = sim->gather_path;
-    if (path == NGRIDI_GATHER_PATH_AUTO)
-        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
-    return path == NGRIDI_GATHER_PATH_ROWS &&
-           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE;
 }

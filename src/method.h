@@ -1,0 +1,48 @@
+/* The search methods as one table (method.c), in the spirit of Box2D's
+ * contact register: each method is one file exporting one descriptor, and
+ * the sim, the metrics and the public names iterate the table. A new method
+ * is its file and one line in method.c's table. */
+#ifndef NGRID_METHOD_H
+#define NGRID_METHOD_H
+
+#include "internal.h"
+
+/* Ids run 1..NGRIDI_METHOD_LAST, NGRID_PARAM_METHOD's bounds (method.c
+ * checks its table against it). */
+#define NGRIDI_METHOD_LAST NGRID_METHOD_BRUTE_FORCE
+
+typedef struct ngridi_method {
+    int id;           /* NGRID_METHOD_x: its index in the table */
+    const char *name; /* ngrid_method_name: what the bench and the viewer take */
+    int exact;        /* finds every contact, and each record's deepest overlap */
+    /* Leaves the records in lattice order (else the neighborhood grid sorts
+     * them again before its next search). */
+    int keeps_lattice_order;
+    /* Lanes its vector-lane kernels run at most; 0: the context's width. */
+    uint32_t max_lane_width;
+    /* Organizes st and collides: impulses into st->force, contacts per id
+     * into st->counts, and for an exact method the overlaps into
+     * st->overlap. Scratch the method keeps is the sim's, shared by every
+     * state. */
+    int (*search)(ngrid_sim *sim, ngridi_state *st);
+    /* Frees that scratch; NULL when it keeps none. */
+    void (*release)(ngrid_sim *sim);
+} ngridi_method;
+
+extern const ngridi_method ngridi_neighborhood_grid;
+extern const ngridi_method ngridi_uniform_grid;
+extern const ngridi_method ngridi_brute_force;
+
+/* The method with this id, or NULL. */
+const ngridi_method *ngridi_method_of(int id);
+/* The exact method the metrics measure against: the table's first. */
+const ngridi_method *ngridi_method_reference(void);
+/* The method a step's search runs: the reference while the neighborhood
+ * grid falls back to it, else NGRID_PARAM_METHOD. */
+int ngridi_search_method(const ngrid_sim *sim);
+/* Runs method's search on st, as its descriptor says. */
+int ngridi_method_search(ngrid_sim *sim, ngridi_state *st, int method);
+/* Frees every method's scratch. */
+void ngridi_methods_release(ngrid_sim *sim);
+
+#endif /* NGRID_METHOD_H */
