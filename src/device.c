@@ -84,3 +84,13 @@ size_t ngridi_lane_group(ngrid_context *ctx, cl_kernel kernel) {
     size_t limit = ngridi_work_group_limit(ctx, kernel);
     return limit < NGRIDI_LANE_GROUP ? limit : NGRIDI_LANE_GROUP;
 }
+
+/* The vector-lane kernels pay where the per-cell and per-record kernels stay
+ * scalar (PoCL on CPUs); they have the sphere narrow phase only. */
+int ngridi_uses_lane_kernels(const ngrid_sim *sim) {
+    int path = sim->gather_path;
+    if (path == NGRIDI_GATHER_PATH_AUTO)
+        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
+    return path == NGRIDI_GATHER_PATH_ROWS &&
+           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE;
+}

@@ -533,8 +533,8 @@ void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
 /* Whether the vector-lane kernels run (ngrid_gather_rows, within its radius
- * cap, and ngrid_hash_collide_lanes): the gather path resolved, spheres
- * (variant.c). */
+ * cap, and ngrid_hash_collide_lanes): the gather path resolved for the
+ * device, spheres (device.c). */
 int ngridi_uses_lane_kernels(const ngrid_sim *sim);
 /* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
  * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */

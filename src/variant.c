@@ -85,13 +85,3 @@ int ngridi_sim_set_window(ngrid_sim *sim, const int window[3]) {
     if (status == NGRID_OK) ngridi_variant_commit(sim, next, window, kernels);
     return status;
 }
-
-/* The vector-lane kernels pay where the per-cell and per-record kernels stay
- * scalar (PoCL on CPUs); they have the sphere narrow phase only. */
-int ngridi_uses_lane_kernels(const ngrid_sim *sim) {
-    int path = sim->gather_path;
-    if (path == NGRIDI_GATHER_PATH_AUTO)
-        path = sim->ctx->is_cpu ? NGRIDI_GATHER_PATH_ROWS : NGRIDI_GATHER_PATH_CELLS;
-    return path == NGRIDI_GATHER_PATH_ROWS &&
-           sim->iparam[NGRID_PARAM_SHAPE - 100] == NGRID_SHAPE_SPHERE;
-}
