@@ -12,12 +12,7 @@ static int search(ngrid_sim *sim, ngridi_state *st) {
     cl_uint records = sim->cells;
     /* The kernel pads the last tile (records may be any count). */
     size_t tile = records < BRUTE_TILE ? records : BRUTE_TILE;
-    cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &st->pos[st->cur]);
-    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &st->vel[st->cur]);
-    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &st->force);
-    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &st->counts);
-    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &st->overlap);
+    cl_int err = ngridi_state_set_collide_args(c, st);
     err |= clSetKernelArg(c, 5, sizeof records, &records);
     err |= clSetKernelArg(c, 6, sizeof phys, &phys);
     err |= clSetKernelArg(c, 7, tile * 4 * sizeof(cl_float), NULL);

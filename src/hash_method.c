@@ -166,12 +166,7 @@ static int collide(ngrid_sim *sim, ngridi_state *st) {
     cl_uint records = sim->cells;
     int lanes = ngridi_uses_lane_kernels(sim);
     cl_kernel c = lanes ? k->hash_collide_lanes : k->hash_collide;
-    cl_int err = CL_SUCCESS;
-    err |= clSetKernelArg(c, 0, sizeof(cl_mem), &st->pos[st->cur]);
-    err |= clSetKernelArg(c, 1, sizeof(cl_mem), &st->vel[st->cur]);
-    err |= clSetKernelArg(c, 2, sizeof(cl_mem), &st->force);
-    err |= clSetKernelArg(c, 3, sizeof(cl_mem), &st->counts);
-    err |= clSetKernelArg(c, 4, sizeof(cl_mem), &st->overlap);
+    cl_int err = ngridi_state_set_collide_args(c, st);
     err |= clSetKernelArg(c, 5, sizeof(cl_mem), &h->cell_first);
     err |= clSetKernelArg(c, 6, sizeof records, &records);
     err |= clSetKernelArg(c, 7, sizeof grid, &grid);

@@ -313,6 +313,9 @@ int ngridi_state_reserve_overlap(ngrid_sim *sim, ngridi_state *st);
 void ngridi_state_release(ngridi_state *st);
 /* Enqueues a copy of from's records and sort flags into to's first pair. */
 int ngridi_state_copy(ngrid_sim *sim, const ngridi_state *from, ngridi_state *to);
+/* The exact collide kernels' first five arguments: records, velocities,
+ * force, counts, overlap (cl/hash.cl). Their OR-ed status. */
+cl_int ngridi_state_set_collide_args(cl_kernel kernel, const ngridi_state *st);
 
 /* ---- kernel variants (variant.c) ---- */
 

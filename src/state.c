@@ -41,3 +41,12 @@ int ngridi_state_copy(ngrid_sim *sim, const ngridi_state *from, ngridi_state *to
     to->lattice_valid = from->lattice_valid;
     return NGRID_OK;
 }
+
+cl_int ngridi_state_set_collide_args(cl_kernel kernel, const ngridi_state *st) {
+    cl_int err = clSetKernelArg(kernel, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(kernel, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(kernel, 2, sizeof(cl_mem), &st->force);
+    err |= clSetKernelArg(kernel, 3, sizeof(cl_mem), &st->counts);
+    err |= clSetKernelArg(kernel, 4, sizeof(cl_mem), &st->overlap);
+    return err;
+}
