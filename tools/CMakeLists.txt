@@ -24,8 +24,10 @@ add_executable(ngrid-bench
   bench/bench_devices.c
   bench/bench_roofline.c
   common/scene_box.c
+  common/tool_names.c
 )
-# common/: what the bench and the viewer share (the scene box rule).
+# common/: what the bench and the viewer share (the scene box rule, the name
+# tables).
 target_include_directories(ngrid-bench PRIVATE common)
 set_target_properties(ngrid-bench PROPERTIES
   C_STANDARD 99

@@ -2,6 +2,7 @@
 #include "bench_options.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <ngrid/ngrid.h>
 
@@ -35,61 +36,7 @@
 #define SWEEP_MIN_LOG2 10 /* 1,024 */
 #define SWEEP_MAX_LOG2 18 /* 262,144 */
 
-struct name_value {
-    const char *name;
-    int value;
-};
-
-static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
-                                                 {"ug", NGRID_METHOD_UNIFORM_GRID},
-                                                 {"brute", NGRID_METHOD_BRUTE_FORCE}};
-static const struct name_value scene_names[] = {{"paper", NGRID_SCENE_PAPER},
-                                                {"random", NGRID_SCENE_RANDOM},
-                                                {"clustered", NGRID_SCENE_CLUSTERED},
-                                                {"dam", NGRID_SCENE_DAM}};
-static const struct name_value sort_names[] = {{"full", NGRID_SORT_FULL},
-                                               {"incremental", NGRID_SORT_INCREMENTAL}};
-static const struct name_value integrator_names[] = {
-    {"euler", NGRID_INTEGRATOR_EULER},
-    {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-    {"verlet", NGRID_INTEGRATOR_VERLET}};
-static const struct name_value lattice_names[] = {{"auto", NGRID_LATTICE_AUTO},
-                                                  {"cubic", NGRID_LATTICE_CUBIC}};
-
 #define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
-
-static const char *name_of(const struct name_value *table, size_t n, int value) {
-    size_t i;
-    for (i = 0; i < n; i++)
-        if (table[i].value == value) return table[i].name;
-    return "?";
-}
-
-static int value_of(const struct name_value *table, size_t n, const char *name, int *value) {
-    size_t i;
-    for (i = 0; i < n; i++) {
-        if (strcmp(table[i].name, name) == 0) {
-            *value = table[i].value;
-            return 1;
-        }
-    }
-    return 0;
-}
-
-const char *bench_method_name(int method) {
-    return name_of(method_names, COUNT_OF(method_names), method);
-}
-const char *bench_scene_name(int scene) {
-    return name_of(scene_names, COUNT_OF(scene_names), scene);
-}
-const char *bench_sort_name(int sort) { return name_of(sort_names, COUNT_OF(sort_names), sort); }
-const char *bench_integrator_name(int integrator) {
-    return name_of(integrator_names, COUNT_OF(integrator_names), integrator);
-}
-
-const char *bench_lattice_name(int lattice) {
-    return name_of(lattice_names, COUNT_OF(lattice_names), lattice);
-}
 
 int bench_usage_error(const char *fmt, ...) {
     va_list ap;
@@ -259,18 +206,12 @@ static int parse_int_option(const char *name, const char *value, long long lo, l
     return 0;
 }
 
-static int parse_name_option(const char *name, const char *value, const struct name_value *table,
-                             size_t n, int *out) {
-    if (!value_of(table, n, value, out)) {
-        char choices[128] = "";
-        size_t i;
-        for (i = 0; i < n; i++) {
-            if (i > 0) strcat(choices, "|");
-            strcat(choices, table[i].name);
-        }
-        return bench_usage_error("bad %s '%s': expected %s", name, value, choices);
-    }
-    return 0;
+static int parse_name_option(const char *name, const char *value, const tool_names *table,
+                             int *out) {
+    char choices[128];
+    if (tool_value_of(table, value, out)) return 0;
+    tool_names_choices(table, choices, sizeof(choices));
+    return bench_usage_error("bad %s '%s': expected %s", name, value, choices);
 }
 
 /* A recall target within the library's bounds for it ([0, 1] where this
@@ -302,9 +243,7 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
             return bench_usage_error("bad --dims '%s': expected 2 or 3", value);
         opt->dims = value[0] - '0';
         return 0;
-    case OPT_SCENE:
-        return parse_name_option(spec->name, value, scene_names, COUNT_OF(scene_names),
-                                 &opt->scene);
+    case OPT_SCENE: return parse_name_option(spec->name, value, &tool_scenes, &opt->scene);
     case OPT_STEPS: return parse_int_option(spec->name, value, 1, 1000000, &opt->steps);
     case OPT_WARMUP: return parse_int_option(spec->name, value, 0, 1000000, &opt->warmup);
     case OPT_TAIL: return parse_int_option(spec->name, value, 0, 1000000, &opt->tail);
@@ -323,22 +262,23 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
             opt->method_count = 2;
             return 0;
         }
-        if (!value_of(method_names, COUNT_OF(method_names), value, &method))
-            return bench_usage_error("bad --method '%s': expected ng|ug|brute|both", value);
+        if (!tool_method_lookup(value, &method)) {
+            char choices[128];
+            tool_method_choices(choices, sizeof(choices));
+            return bench_usage_error("bad --method '%s': expected %s|both", value, choices);
+        }
         opt->methods[0] = method;
         opt->method_count = 1;
         return 0;
     case OPT_RADIUS:
         int_bounds(NGRID_PARAM_NG_RADIUS, 1, 8, &lo, &hi);
         return parse_int_option(spec->name, value, lo, hi, &opt->radius);
-    case OPT_SORT:
-        return parse_name_option(spec->name, value, sort_names, COUNT_OF(sort_names), &opt->sort);
+    case OPT_SORT: return parse_name_option(spec->name, value, &tool_sorts, &opt->sort);
     case OPT_PASSES:
         int_bounds(NGRID_PARAM_SORT_PASSES, 1, 1000000, &lo, &hi);
         return parse_int_option(spec->name, value, lo, hi, &opt->passes);
     case OPT_INTEGRATOR:
-        return parse_name_option(spec->name, value, integrator_names, COUNT_OF(integrator_names),
-                                 &opt->integrator);
+        return parse_name_option(spec->name, value, &tool_integrators, &opt->integrator);
     case OPT_QUIET: opt->quiet = 1; return 0;
     case OPT_TABLE1: opt->table1 = 1; return 0;
     case OPT_COUNTS: return parse_counts(value, opt);
@@ -363,9 +303,7 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
         if (opt->box < 0) return bench_usage_error("bad --box '%s': expected scaled|fixed", value);
         return 0;
     case OPT_RECALL_TARGET: return parse_recall_target(value, opt);
-    case OPT_LATTICE:
-        return parse_name_option(spec->name, value, lattice_names, COUNT_OF(lattice_names),
-                                 &opt->lattice);
+    case OPT_LATTICE: return parse_name_option(spec->name, value, &tool_lattices, &opt->lattice);
     case OPT_HELP:
     case OPT_VERSION: return 0;
     }

@@ -66,13 +66,9 @@ int bench_options_parse(int command, int argc, char **argv, bench_options *opt);
 /* Prints "ngrid-bench: <reason> (see --help)" on stderr; returns exit code 2. */
 int bench_usage_error(const char *fmt, ...);
 
-/* The CLI names of the enum values; "?" for a value without one. */
+/* The subcommand's name; "?" for a value without one. The enum values'
+ * names are tools/common/tool_names.h's, shared with the viewer. */
 const char *bench_command_name(int command);
-const char *bench_method_name(int method);
-const char *bench_scene_name(int scene);
-const char *bench_sort_name(int sort);
-const char *bench_integrator_name(int integrator);
-const char *bench_lattice_name(int lattice);
 
 /* BENCH_CMD_* of a subcommand name, or -1. */
 int bench_command_lookup(const char *name);

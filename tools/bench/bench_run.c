@@ -2,6 +2,7 @@
 #include "bench_run.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -43,7 +44,7 @@ bench_config bench_config_from_options(const bench_options *opt, int method, uin
 int bench_method_has_lattice(int method) { return method == NGRID_METHOD_NEIGHBORHOOD_GRID; }
 
 void bench_config_label(const bench_config *cfg, int detailed, char *buf, size_t cap) {
-    const char *method = bench_method_name(cfg->method);
+    const char *method = tool_method_name(cfg->method);
     unsigned long n = (unsigned long)cfg->particles;
     char radius[16] = "r=default", target[32] = "";
     if (!detailed || !bench_method_has_lattice(cfg->method)) {
@@ -55,7 +56,7 @@ void bench_config_label(const bench_config *cfg, int detailed, char *buf, size_t
     if (cfg->sort == NGRID_SORT_INCREMENTAL)
         snprintf(buf, cap, "%s %s incremental/%d%s %lu", method, radius, cfg->passes, target, n);
     else
-        snprintf(buf, cap, "%s %s %s%s %lu", method, radius, bench_sort_name(cfg->sort), target, n);
+        snprintf(buf, cap, "%s %s %s%s %lu", method, radius, tool_sort_name(cfg->sort), target, n);
 }
 
 double bench_config_work(const bench_config *cfg) {
@@ -152,12 +153,12 @@ static int set_lattice(struct run *r) {
     int status = NGRID_OK;
     if (c->set_radius) status = set_i(r, NGRID_PARAM_NG_RADIUS, c->radius, "radius", NULL);
     if (status == NGRID_OK)
-        status = set_i(r, NGRID_PARAM_SORT, c->sort, "sort", bench_sort_name(c->sort));
+        status = set_i(r, NGRID_PARAM_SORT, c->sort, "sort", tool_sort_name(c->sort));
     if (status == NGRID_OK && c->sort == NGRID_SORT_INCREMENTAL)
         status = set_i(r, NGRID_PARAM_SORT_PASSES, c->passes, "passes", NULL);
     if (status == NGRID_OK && c->lattice > 0)
         status = set_newer(r, NGRID_PARAM_LATTICE, 0, c->lattice, 0, "lattice",
-                           bench_lattice_name(c->lattice));
+                           tool_lattice_name(c->lattice));
     if (status == NGRID_OK && c->recall_target >= 0) {
         snprintf(text, sizeof(text), "%g", c->recall_target);
         status = set_newer(r, NGRID_PARAM_RECALL_TARGET, 1, c->recall_target, c->target_implied,
@@ -184,11 +185,11 @@ static int open_sim(struct run *r, bench_result *out) {
     int status = called(r, ngrid_sim_create(r->s->ctx, c->particles, (uint32_t)c->dims, &r->sim),
                         "ngrid_sim_create");
     if (status == NGRID_OK)
-        status = set_i(r, NGRID_PARAM_METHOD, c->method, "method", bench_method_name(c->method));
+        status = set_i(r, NGRID_PARAM_METHOD, c->method, "method", tool_method_name(c->method));
     if (status == NGRID_OK && bench_method_has_lattice(c->method)) status = set_lattice(r);
     if (status == NGRID_OK)
         status = set_i(r, NGRID_PARAM_INTEGRATOR, c->integrator, "integrator",
-                       bench_integrator_name(c->integrator));
+                       tool_integrator_name(c->integrator));
     if (status == NGRID_OK)
         status = scene_box_apply(r->sim, c->box, c->particles, c->dims, c->box_half, &half, r->what,
                                  sizeof(r->what));
@@ -456,7 +457,7 @@ int bench_run_not_produced(bench_session *s, int method, const char *label, int 
     if (status == NGRID_ERR_UNSUPPORTED) {
         /* Said once per method and reason; the closing summary lists every row. */
         outcome = BENCH_RUN_SKIPPED;
-        snprintf(key, sizeof(key), "skip %s %s %s", bench_method_name(method), what, msg);
+        snprintf(key, sizeof(key), "skip %s %s %s", tool_method_name(method), what, msg);
         snprintf(text, sizeof(text), "skipped %s: %s: %s", label, what, msg);
         bench_session_note_once(s, key, text);
     } else {

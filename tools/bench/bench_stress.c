@@ -3,6 +3,8 @@
  * criteria of the stability issue (see the --help text, which states them). */
 #include "bench_stress.h"
 
+#include "tool_names.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -368,7 +370,7 @@ static void write_row(struct stress *st, const struct stress_row *r) {
     bench_csv *w = &st->s.csv;
     int lattice = r->method && bench_method_has_lattice(r->method);
     bench_csv_token(w, r->scenario);
-    bench_csv_token(w, r->integrator ? bench_integrator_name(r->integrator) : "-");
+    bench_csv_token(w, r->integrator ? tool_integrator_name(r->integrator) : "-");
     bench_csv_int(w, r->dims);
     bench_csv_int(w, r->particles);
     bench_csv_int(w, r->steps);
@@ -391,12 +393,12 @@ static void write_row(struct stress *st, const struct stress_row *r) {
     else
         bench_csv_empty(w);
     bench_csv_text(w, r->detail);
-    bench_csv_token(w, r->method ? bench_method_name(r->method) : "-");
+    bench_csv_token(w, r->method ? tool_method_name(r->method) : "-");
     if (lattice)
         bench_csv_int(w, r->radius);
     else
         bench_csv_token(w, "-");
-    bench_csv_token(w, lattice ? bench_sort_name(r->sort) : "-");
+    bench_csv_token(w, lattice ? tool_sort_name(r->sort) : "-");
     if (lattice && r->sort == NGRID_SORT_INCREMENTAL)
         bench_csv_int(w, r->passes);
     else
@@ -486,7 +488,7 @@ void stress_run_failed(struct stress *st, ngrid_sim *sim, int method, const char
 
 void stress_label(char *buf, size_t cap, int scenario, int integrator, int dims) {
     snprintf(buf, cap, "%s %s %dD", stress_scenario_names[scenario],
-             integrator ? bench_integrator_name(integrator) : "-", dims);
+             integrator ? tool_integrator_name(integrator) : "-", dims);
 }
 
 /* Opens the run's sim with the set-up su and watches it for `steps` steps

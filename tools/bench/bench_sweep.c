@@ -3,6 +3,7 @@
 #include "bench.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -46,7 +47,7 @@ void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lat
     if (!bench_method_has_lattice(method))
         bench_csv_token(w, "-");
     else if (lattice->status == NGRID_OK)
-        bench_csv_token(w, bench_lattice_name((int)lattice->value));
+        bench_csv_token(w, tool_lattice_name((int)lattice->value));
     else
         bench_csv_empty(w);
 }
@@ -93,22 +94,22 @@ void bench_identity_fields(bench_session *s, const bench_config *cfg, int64_t ra
     bench_csv_int(w, BENCH_FORMAT_VERSION);
     bench_csv_token(w, ngrid_version_string());
     bench_csv_text(w, ngrid_context_device_name(s->ctx));
-    bench_csv_token(w, bench_scene_name(cfg->scene));
+    bench_csv_token(w, tool_scene_name(cfg->scene));
     bench_csv_int(w, cfg->dims);
-    bench_csv_token(w, bench_method_name(cfg->method));
+    bench_csv_token(w, tool_method_name(cfg->method));
     bench_csv_int(w, cfg->particles);
     /* The radius the run started with: the one asked, or the library's. */
     if (lattice)
         bench_csv_int(w, radius_start);
     else
         bench_csv_token(w, "-");
-    bench_csv_token(w, lattice ? bench_sort_name(cfg->sort) : "-");
+    bench_csv_token(w, lattice ? tool_sort_name(cfg->sort) : "-");
     /* Passes only mean something to the incremental sort. */
     if (lattice && cfg->sort == NGRID_SORT_INCREMENTAL)
         bench_csv_int(w, cfg->passes);
     else
         bench_csv_token(w, "-");
-    bench_csv_token(w, bench_integrator_name(cfg->integrator));
+    bench_csv_token(w, tool_integrator_name(cfg->integrator));
 }
 
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {

@@ -21,6 +21,7 @@ add_executable(ngrid-view
   view_screenshot.c
   gl_loader.c
   ../common/scene_box.c
+  ../common/tool_names.c
 )
 target_include_directories(ngrid-view PRIVATE ../common)
 set_target_properties(ngrid-view PROPERTIES

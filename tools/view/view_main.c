@@ -5,6 +5,7 @@
 
 #include <ngrid/ngrid.h>
 
+#include "tool_names.h"
 #include "view_app.h"
 #include "view_interop.h"
 #include "view_screenshot.h"
@@ -103,7 +104,7 @@ int main(int argc, char **argv) {
         view_camera_reset(&app.cam, (int)app.sim.dims, app.sim.box_lo, app.sim.box_hi);
         if (!app.opt.frames) {
             fprintf(stderr, "ngrid-view: %s, %s scene; press h for the keys\n",
-                    (const char *)gl.GetString(GL_RENDERER), view_scene_name(app.sim.scene));
+                    (const char *)gl.GetString(GL_RENDERER), tool_scene_name(app.sim.scene));
         }
         status = run(&app) == 0 ? 0 : 1;
     }

@@ -1,7 +1,8 @@
-/* ngrid-view: option parsing, names and the --help text. */
+/* ngrid-view: option parsing and the --help text. */
 #include "view_options.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <ngrid/ngrid.h>
 
@@ -10,47 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-struct name_value {
-    const char *name;
-    int value;
-};
-
-static const struct name_value method_names[] = {{"ng", NGRID_METHOD_NEIGHBORHOOD_GRID},
-                                                 {"ug", NGRID_METHOD_UNIFORM_GRID},
-                                                 {"brute", NGRID_METHOD_BRUTE_FORCE}};
-static const struct name_value scene_names[] = {{"paper", NGRID_SCENE_PAPER},
-                                                {"random", NGRID_SCENE_RANDOM},
-                                                {"clustered", NGRID_SCENE_CLUSTERED},
-                                                {"dam", NGRID_SCENE_DAM}};
-static const struct name_value integrator_names[] = {
-    {"euler", NGRID_INTEGRATOR_EULER},
-    {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-    {"verlet", NGRID_INTEGRATOR_VERLET}};
-static const struct name_value color_names[] = {{"speed", VIEW_COLOR_SPEED},
-                                                {"contacts", VIEW_COLOR_CONTACTS}};
-
-#define COUNT_OF(a) (sizeof(a) / sizeof((a)[0]))
-
-static const char *name_of(const struct name_value *t, size_t n, int value) {
-    for (size_t i = 0; i < n; i++)
-        if (t[i].value == value) return t[i].name;
-    return "?";
-}
-
-static int value_of(const struct name_value *t, size_t n, const char *name, int *value) {
-    for (size_t i = 0; i < n; i++)
-        if (strcmp(t[i].name, name) == 0) {
-            *value = t[i].value;
-            return 1;
-        }
-    return 0;
-}
-
-const char *view_method_name(int m) { return name_of(method_names, COUNT_OF(method_names), m); }
-const char *view_scene_name(int s) { return name_of(scene_names, COUNT_OF(scene_names), s); }
-const char *view_integrator_name(int i) {
-    return name_of(integrator_names, COUNT_OF(integrator_names), i);
-}
+static const tool_name colors[] = {{"speed", VIEW_COLOR_SPEED}, {"contacts", VIEW_COLOR_CONTACTS}};
+static const tool_names color_names = {colors, sizeof(colors) / sizeof(colors[0])};
 
 static void usage(FILE *f) {
     fprintf(f,
@@ -123,11 +85,9 @@ int view_options_parse(int argc, char **argv, view_options *opt) {
             if (!parse_long(v, 2, 3, &n)) return bad("dims (2 or 3)", v);
             opt->dims = (uint32_t)n;
         } else if (strcmp(a, "--scene") == 0) {
-            if (!value_of(scene_names, COUNT_OF(scene_names), v, &opt->scene))
-                return bad("scene", v);
+            if (!tool_value_of(&tool_scenes, v, &opt->scene)) return bad("scene", v);
         } else if (strcmp(a, "--method") == 0) {
-            if (!value_of(method_names, COUNT_OF(method_names), v, &opt->method))
-                return bad("method", v);
+            if (!tool_method_lookup(v, &opt->method)) return bad("method", v);
         } else if (strcmp(a, "--radius") == 0) {
             if (!parse_long(v, 1, 8, &n)) return bad("radius (1..8)", v);
             opt->radius = (int)n;
@@ -135,8 +95,7 @@ int view_options_parse(int argc, char **argv, view_options *opt) {
             opt->box = scene_box_lookup(v);
             if (opt->box < 0) return bad("box (scaled or fixed)", v);
         } else if (strcmp(a, "--color") == 0) {
-            if (!value_of(color_names, COUNT_OF(color_names), v, &opt->color))
-                return bad("color mode", v);
+            if (!tool_value_of(&color_names, v, &opt->color)) return bad("color mode", v);
         } else if (strcmp(a, "--steps-per-frame") == 0) {
             if (!parse_long(v, 0, 1000, &n)) return bad("steps per frame (0..1000)", v);
             opt->steps_per_frame = (int)n;

@@ -27,9 +27,4 @@ enum { VIEW_COLOR_SPEED = 0, VIEW_COLOR_CONTACTS = 1 };
  * -1 after printing one line on stderr (exit 1). */
 int view_options_parse(int argc, char **argv, view_options *opt);
 
-/* Short names: "ng"/"ug"/"brute", "paper"/..., "euler"/... ("?" if unknown). */
-const char *view_method_name(int method);
-const char *view_scene_name(int scene);
-const char *view_integrator_name(int integrator);
-
 #endif

@@ -2,6 +2,7 @@
 #include "view_sim.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -137,13 +138,10 @@ void view_sim_statistics(view_sim *vs) {
 }
 
 void view_sim_cycle_method(view_sim *vs) {
-    static const int order[3] = {NGRID_METHOD_NEIGHBORHOOD_GRID, NGRID_METHOD_UNIFORM_GRID,
-                                 NGRID_METHOD_BRUTE_FORCE};
-    int at = 0;
-    for (int i = 0; i < 3; i++)
-        if (order[i] == vs->method) at = i;
-    for (int k = 1; k <= 3; k++) {
-        int next = order[(at + k) % 3];
+    /* The library's methods in their order: 1 .. count. */
+    const int count = tool_method_count();
+    for (int k = 1; k <= count; k++) {
+        int next = (vs->method - 1 + k) % count + 1;
         if (next == vs->method) break;
         if (next == NGRID_METHOD_BRUTE_FORCE && vs->count > VIEW_BRUTE_MAX_PARTICLES) {
             fprintf(stderr, "ngrid-view: method brute skipped: only up to %u particles\n",
@@ -155,13 +153,13 @@ void view_sim_cycle_method(view_sim *vs) {
             vs->method = next;
             vs->ms_sum = 0.0;
             vs->ms_steps = 0;
-            fprintf(stderr, "ngrid-view: method %s\n", view_method_name(next));
+            fprintf(stderr, "ngrid-view: method %s\n", tool_method_name(next));
             return;
         }
-        fprintf(stderr, "ngrid-view: method %s skipped: %s: %s\n", view_method_name(next),
+        fprintf(stderr, "ngrid-view: method %s skipped: %s: %s\n", tool_method_name(next),
                 ngrid_status_string(status), ngrid_context_errmsg(vs->ctx));
     }
-    fprintf(stderr, "ngrid-view: method stays %s\n", view_method_name(vs->method));
+    fprintf(stderr, "ngrid-view: method stays %s\n", tool_method_name(vs->method));
 }
 
 void view_sim_change_radius(view_sim *vs, int delta) {
@@ -215,28 +213,27 @@ static int convert_contact_params(view_sim *vs, int from, int to) {
 }
 
 void view_sim_cycle_integrator(view_sim *vs) {
-    static const int order[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
-                                 NGRID_INTEGRATOR_VERLET};
+    const int count = (int)tool_integrators.count;
     int at = 0;
-    for (int i = 0; i < 3; i++)
-        if (order[i] == vs->integrator) at = i;
-    for (int k = 1; k < 3; k++) {
-        int next = order[(at + k) % 3];
+    for (int i = 0; i < count; i++)
+        if (tool_integrators.entries[i].value == vs->integrator) at = i;
+    for (int k = 1; k < count; k++) {
+        int next = tool_integrators.entries[(at + k) % count].value;
         int status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_INTEGRATOR, next);
         if (status == NGRID_OK) {
             int previous = vs->integrator;
             vs->integrator = next;
-            fprintf(stderr, "ngrid-view: integrator %s\n", view_integrator_name(next));
+            fprintf(stderr, "ngrid-view: integrator %s\n", tool_integrator_name(next));
             if (convert_contact_params(vs, previous, next) != NGRID_OK)
                 fprintf(stderr,
                         "ngrid-view: contact parameters left as they were (out of bounds at "
                         "this time step): the material changes with the integrator\n");
             return;
         }
-        fprintf(stderr, "ngrid-view: integrator %s skipped: %s: %s\n", view_integrator_name(next),
+        fprintf(stderr, "ngrid-view: integrator %s skipped: %s: %s\n", tool_integrator_name(next),
                 ngrid_status_string(status), ngrid_context_errmsg(vs->ctx));
     }
-    fprintf(stderr, "ngrid-view: integrator stays %s\n", view_integrator_name(vs->integrator));
+    fprintf(stderr, "ngrid-view: integrator stays %s\n", tool_integrator_name(vs->integrator));
 }
 
 int view_sim_load(view_sim *vs, int scene) {
@@ -274,6 +271,6 @@ void view_sim_title(const view_sim *vs, char *buf, size_t cap) {
     else
         snprintf(window, sizeof window, "%ux%u", (unsigned)vs->window[0], (unsigned)vs->window[1]);
     snprintf(buf, cap, "ngrid-view  N=%lu %uD  %s window %s  %s ms/step  recall %s (estimate %s)%s",
-             (unsigned long)vs->count, (unsigned)vs->dims, view_method_name(vs->method), window, ms,
+             (unsigned long)vs->count, (unsigned)vs->dims, tool_method_name(vs->method), window, ms,
              recall, estimate, vs->paused ? "  paused" : "");
 }

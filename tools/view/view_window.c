@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "gl_loader.h"
+#include "tool_names.h"
 
 static char glfw_error[256] = "";
 
@@ -62,11 +63,11 @@ void view_window_press(view_app *app, unsigned int c) {
     case '3':
     case '4':
         if (view_sim_load(vs, (int)(c - '0')) == 0)
-            fprintf(stderr, "ngrid-view: scene %s\n", view_scene_name(vs->scene));
+            fprintf(stderr, "ngrid-view: scene %s\n", tool_scene_name(vs->scene));
         break;
     case 'r':
         if (view_sim_load(vs, vs->scene) == 0)
-            fprintf(stderr, "ngrid-view: scene %s reloaded\n", view_scene_name(vs->scene));
+            fprintf(stderr, "ngrid-view: scene %s reloaded\n", tool_scene_name(vs->scene));
         break;
     case 'i': view_sim_cycle_integrator(vs); break;
     case 'c':
