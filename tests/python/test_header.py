@@ -79,6 +79,16 @@ def test_error_names_and_text():
     assert isinstance(err, RuntimeError)
 
 
+def test_method_name():
+    assert ngrid.method_name(ngrid.METHOD_NEIGHBORHOOD_GRID) == "ng"
+    assert ngrid.method_name("UNIFORM_GRID") == "ug"
+    assert ngrid.method_name("brute_force") == "brute"
+    with pytest.raises(ValueError):
+        ngrid.method_name(0)
+    with pytest.raises(ValueError):
+        ngrid.method_name("SPHERE")
+
+
 def test_param_names():
     names = ngrid.param_names()
     assert "TIME_STEP" in names

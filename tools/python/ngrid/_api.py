@@ -29,6 +29,18 @@ def status_string(status: int) -> str:
     return _loader.text(_loader.lib().ngrid_status_string(status))
 
 
+def method_name(method: Union[int, str]) -> str:
+    """The method's short name, the library's own (``ngrid_method_name``) and
+    the one ngrid-bench and ngrid-view take: ``"ng"``, ``"ug"`` or
+    ``"brute"``. ``method`` is a ``METHOD_*`` value or its name
+    (``"UNIFORM_GRID"``); ValueError for one that names no method."""
+    value = _checks.enum(method, "METHOD", "method")
+    name = _loader.lib().ngrid_method_name(value)
+    if name is None:
+        raise ValueError("no method %d" % value)
+    return _loader.text(name)
+
+
 def device_count() -> int:
     """The number of OpenCL devices over all platforms (0 when there are none)."""
     return int(_loader.lib().ngrid_device_count())
