@@ -13,17 +13,25 @@
 #define BENCH_DIGITS 6
 #define BENCH_ERROR_DIGITS 8
 
-/* Each returns the process exit code. */
+/* The subcommands' entries, one file each (bench_<name>.c), listed by the
+ * table in bench_commands.c: the run (returns the process exit code), its
+ * section of --help, and the defaults that differ from the common ones. */
 int bench_devices_main(const bench_options *opt);
 int bench_sweep_main(const bench_options *opt);
+void bench_sweep_help(void);
 int bench_pareto_main(const bench_options *opt);
+void bench_pareto_help(void);
 int bench_skip_main(const bench_options *opt);
+void bench_skip_help(void);
 int bench_stress_main(const bench_options *opt);
+void bench_stress_help(void);
+void bench_stress_defaults(bench_options *opt);
 int bench_roofline_main(const bench_options *opt);
+void bench_roofline_help(void);
+void bench_roofline_defaults(bench_options *opt);
 int bench_track_main(const bench_options *opt);
-
-/* Runs subcommand BENCH_CMD_* (bench_commands.c); returns its exit code. */
-int bench_command_run(int command, const bench_options *opt);
+void bench_track_help(void);
+void bench_track_defaults(bench_options *opt);
 
 /* sweep's columns (fixed, append-only), and one row's fields in that order; the caller
  * appends any further fields and ends the row. */

@@ -12,7 +12,7 @@ static void print_version(void) {
 
 int main(int argc, char **argv) {
     bench_options opt;
-    int command;
+    const bench_command *command;
 
     /* Numbers in the CSV are read by machines: never a decimal comma, even
      * if something in the process changes the locale. */
@@ -28,7 +28,7 @@ int main(int argc, char **argv) {
         return 0;
     }
     command = bench_command_lookup(argv[1]);
-    if (command < 0) {
+    if (!command) {
         if (argv[1][0] == '-')
             return bench_usage_error("expected a command before option '%s'", argv[1]);
         return bench_usage_error("unknown command '%s': expected %s", argv[1],
@@ -40,5 +40,5 @@ int main(int argc, char **argv) {
     case BENCH_PARSE_USAGE: return 2;
     default: break;
     }
-    return bench_command_run(command, &opt);
+    return command->run(&opt);
 }

@@ -4,15 +4,60 @@
 
 #include <stdint.h>
 
-/* Subcommands. */
-#define BENCH_CMD_DEVICES 0
-#define BENCH_CMD_SWEEP 1
-#define BENCH_CMD_PARETO 2
-#define BENCH_CMD_SKIP 3
-#define BENCH_CMD_STRESS 4
-#define BENCH_CMD_ROOFLINE 5
-#define BENCH_CMD_TRACK 6
-#define BENCH_CMD_COUNT 7
+/* Options, one bit each in a command's mask (bench_commands.c says which
+ * command takes which). */
+enum bench_opt {
+    BENCH_OPT_DEVICE,
+    BENCH_OPT_DIMS,
+    BENCH_OPT_SCENE,
+    BENCH_OPT_STEPS,
+    BENCH_OPT_WARMUP,
+    BENCH_OPT_TAIL,
+    BENCH_OPT_SEED,
+    BENCH_OPT_CSV,
+    BENCH_OPT_METHOD,
+    BENCH_OPT_RADIUS,
+    BENCH_OPT_SORT,
+    BENCH_OPT_PASSES,
+    BENCH_OPT_INTEGRATOR,
+    BENCH_OPT_QUIET,
+    BENCH_OPT_TABLE1,
+    BENCH_OPT_COUNTS,
+    BENCH_OPT_PARTICLES,
+    BENCH_OPT_LONG_STEPS,
+    BENCH_OPT_SWEEP_STEPS,
+    BENCH_OPT_SAMPLE_EVERY,
+    BENCH_OPT_SCENARIOS,
+    BENCH_OPT_MIB,
+    BENCH_OPT_BOX,
+    BENCH_OPT_RECALL_TARGET,
+    BENCH_OPT_LATTICE,
+    BENCH_OPT_HELP,   /* taken by every command */
+    BENCH_OPT_VERSION /* likewise */
+};
+#define BENCH_OPT_BIT(id) (1u << (id))
+
+/* The timed window: steps 150..250 of the run, where the paper block's
+ * collapse in the scaled box has its most kinetic energy at every count
+ * (measured on PoCL: the peak falls between steps 150 and 300 from 1,024 to
+ * 262,144; by step 400 the small blocks have come to rest, 1% of the peak).
+ * The run goes on untimed to step 500, so that its samples (every 50 steps,
+ * 11 or 12 in all) see the settled pile too, where a lattice left disordered
+ * by the collapse misses contacts most. */
+#define BENCH_DEFAULT_STEPS 100
+#define BENCH_DEFAULT_WARMUP 150
+#define BENCH_DEFAULT_TAIL 250
+#define BENCH_DEFAULT_SAMPLE_EVERY 50
+#define BENCH_DEFAULT_PARETO_PARTICLES 65536u
+#define BENCH_DEFAULT_STRESS_PARTICLES 4096u
+#define BENCH_DEFAULT_TRACK_PARTICLES 32768u
+#define BENCH_DEFAULT_TRACK_STEPS 1000
+#define BENCH_DEFAULT_LONG_STEPS 100000
+#define BENCH_DEFAULT_SWEEP_STEPS 2000
+#define BENCH_DEFAULT_STRESS_SAMPLE_EVERY 1
+#define BENCH_DEFAULT_ROOFLINE_STEPS 10
+#define BENCH_DEFAULT_ROOFLINE_WARMUP 2
+#define BENCH_DEFAULT_ROOFLINE_MIB 64
 
 /* What bench_options_parse found: run, or answer --help / --version, or stop
  * on a usage error (already reported on stderr). */
@@ -59,25 +104,36 @@ typedef struct bench_options {
     int lattice; /* --lattice: NGRID_LATTICE_*; 0 leaves the library's default */
 } bench_options;
 
-/* Fills opt with the defaults of `command`, then parses argv[0..argc-1] (the
+/* One subcommand: a row of the table in bench_commands.c, the one place
+ * that lists them (the dispatch, the usage errors and --help all read it). */
+typedef struct bench_command {
+    const char *name;
+    const char *summary; /* its paragraph in --help's list, continuation lines indented 12 */
+    int (*run)(const struct bench_options *opt); /* returns the process exit code */
+    void (*help)(void);                          /* prints its section of --help; NULL: none */
+    unsigned options; /* the BENCH_OPT_BITs it takes (help and version: all do) */
+    void (*defaults)(
+        struct bench_options *opt); /* what differs from the common ones; may be NULL */
+} bench_command;
+
+/* Fills opt with the defaults of cmd, then parses argv[0..argc-1] (the
  * arguments after the subcommand). Returns BENCH_PARSE_*. */
-int bench_options_parse(int command, int argc, char **argv, bench_options *opt);
+int bench_options_parse(const bench_command *cmd, int argc, char **argv, bench_options *opt);
 
 /* Prints "ngrid-bench: <reason> (see --help)" on stderr; returns exit code 2. */
 int bench_usage_error(const char *fmt, ...);
 
-/* The subcommand's name; "?" for a value without one. The enum values'
- * names are tools/common/tool_names.h's, shared with the viewer. */
-const char *bench_command_name(int command);
-
-/* BENCH_CMD_* of a subcommand name, or -1. */
-int bench_command_lookup(const char *name);
+/* The subcommand of that name, or NULL. */
+const bench_command *bench_command_lookup(const char *name);
 
 /* The subcommand names as "a, b, c or d" (the usage errors'). */
 const char *bench_command_list(void);
 
 /* Their one-paragraph summaries, as --help lists them. */
 void bench_print_commands(void);
+
+/* Each command's own section of --help, in the table's order. */
+void bench_print_command_help(void);
 
 /* The --help text. */
 void bench_print_help(void);

@@ -69,3 +69,18 @@ int bench_pareto_main(const bench_options *opt) {
     }
     return bench_session_close(&s);
 }
+
+/* Its section of --help. */
+void bench_pareto_help(void) {
+    printf("pareto options:\n"
+           "  --particles N       particle count (default %u)\n"
+           "  Rows: the exact uniform grid; r = 1..6 x {full, incremental passes 1, 2} at a\n"
+           "  fixed radius (recall target 0); the library's defaults (recall_target 0.99 and\n"
+           "  an adaptive radius in the row; label 'r=default'). pareto sets method, radius,\n"
+           "  sort, passes and recall target itself, so --method, --radius, --sort, --passes\n"
+           "  and --recall-target are refused; its columns are sweep's, then\n"
+           "  energy_drift,max_penetration over the timed steps, then the run-long ones.\n"
+           "  Read its frontier by recall_min.\n"
+           "\n",
+           BENCH_DEFAULT_PARETO_PARTICLES);
+}

@@ -195,3 +195,24 @@ done:
     if (cl) clReleaseContext(cl);
     return bench_session_close(&s);
 }
+
+/* Its section of --help. */
+void bench_roofline_help(void) {
+    printf("roofline options (also --device, --csv, -q):\n"
+           "  --mib N             MiB per triad buffer (default %d; three buffers)\n"
+           "  --steps N, --warmup N   timed and untimed launches per kernel (default %d, %d)\n"
+           "  Columns: device,kernel,work,ms_median,gb_per_s,gflop_per_s. stream_triad_float4:\n"
+           "  a[i] = b[i] + s * c[i] over float4 buffers, work = bytes moved (3 x the buffer,\n"
+           "  write-allocate traffic not counted). fma_float8: 8 independent float8 a*b+c\n"
+           "  chains (FP contraction on) per work-item, compute units x 1024 work-items,\n"
+           "  work = flops (2 per multiply-add). ms_median: median event time of one launch;\n"
+           "  GB/s and GFLOP/s are 1e9 per second.\n"
+           "\n",
+           BENCH_DEFAULT_ROOFLINE_MIB, BENCH_DEFAULT_ROOFLINE_STEPS, BENCH_DEFAULT_ROOFLINE_WARMUP);
+}
+
+void bench_roofline_defaults(bench_options *opt) {
+    opt->steps = BENCH_DEFAULT_ROOFLINE_STEPS;
+    opt->warmup = BENCH_DEFAULT_ROOFLINE_WARMUP;
+    opt->tail = 0;
+}

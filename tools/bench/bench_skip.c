@@ -564,3 +564,42 @@ int bench_skip_main(const bench_options *opt) {
     print_summary(&s, &sum);
     return bench_session_close(&s);
 }
+
+/* Its section of --help. */
+void bench_skip_help(void) {
+    printf("skip options:\n"
+           "  --particles N       particle count (default 65536)\n"
+           "  --radius R, --recall-target X, --lattice L   as for sweep\n"
+           "  --passes K          the settled pile's incremental passes (default 1)\n"
+           "  --dims N            dims of every case but 2d_vs_3d (always 2D against 3D)\n"
+           "  Columns: case,particles,ms_generic,ms_specialized,speedup,identical, then\n"
+           "  ms_organize_generic,ms_organize_specialized (device ms of the organize phase),\n"
+           "  recall_generic,recall_specialized, compare (the rule identical follows),\n"
+           "  max_abs_diff (largest |difference| of the final positions and velocities), detail,\n"
+           "  recall_min_generic,recall_min_specialized,penetration_max_generic,\n"
+           "  penetration_max_specialized (run-long, as sweep's), samples, box.\n"
+           "  speedup = ms_generic / ms_specialized. All cases run the neighborhood grid, timed\n"
+           "  as sweep times them (warm-up untimed, median wall ms per drained step).\n"
+           "  Cases:\n"
+           "    all_on, no_gravity, no_walls (NGRID_PARAM_WALLS 0, an open box), no_collider\n"
+           "    (collider radius 0), pure_spring (damping and shear 0), minimal (no gravity,\n"
+           "    collider, damping, shear): the paper scene in --dims, generic kernels\n"
+           "    (NGRID_PARAM_SPECIALIZE 0) against specialized ones (1); identical: the final\n"
+           "    states bitwise equal.\n"
+           "    2d_vs_3d: the 2D paper scene run as dims=2 (ms_specialized) and embedded in a\n"
+           "    dims=3 sim at z = 0 with gravity and collider z 0 and the 2D radius\n"
+           "    (ms_generic); identical: x,y bitwise equal and z exactly 0 at the end.\n"
+           "    settled_pile: the paper scene stepped on the exact uniform grid until its\n"
+           "    kinetic energy is below 1e-3 of its peak (at most 2000 steps), that state\n"
+           "    written to both runs: full sort (ms_generic) against the incremental sort\n"
+           "    (ms_specialized).\n"
+           "    dam_incremental_1, _2: the dam collapse with the full sort (ms_generic) against\n"
+           "    the incremental sort with 1 and 2 passes (ms_specialized), timed after at least\n"
+           "    150 untimed steps so the timed steps fall in the collapse.\n"
+           "    The sort cases are identical \"within recall\": yes when the contact recalls\n"
+           "    at the end of the timed steps differ by at most 0.005 (two sorts may reach\n"
+           "    different, equally sorted lattices, so their states need not be bitwise equal).\n"
+           "  A closing line on stderr gives the best and median speedup of the feature cases\n"
+           "  and the pile's incremental organize time as a share of the full sort's.\n"
+           "\n");
+}

@@ -939,9 +939,12 @@ int bench_stress_main(const bench_options *opt) {
     static const int integrators[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
                                        NGRID_INTEGRATOR_VERLET};
     struct stress st;
-    int mask = parse_scenarios(opt->scenarios), dims_list[2], dims_count = 0, sc, d, i, code;
+    int mask, dims_list[2], dims_count = 0, sc, d, i, code;
     int rows = 0;
 
+    if (opt->method_given && opt->method_count != 1)
+        return bench_usage_error("stress runs one method: --method ng, ug or brute");
+    mask = parse_scenarios(opt->scenarios);
     if (mask < 0) return 2;
     memset(&st, 0, sizeof(st));
     st.opt = opt;
@@ -991,4 +994,69 @@ int bench_stress_main(const bench_options *opt) {
                             st.rows_failed == 1 ? "" : "s");
     code = bench_session_close(&st.s);
     return st.rows_failed > 0 ? 1 : code;
+}
+
+/* Its section of --help. */
+void bench_stress_help(void) {
+    printf("stress options:\n"
+           "  --particles N       particle count (default %u; coincident uses at most 1024)\n"
+           "  --method M          ng|ug|brute for the physics scenarios (default ug: exact, so\n"
+           "                      that a failure is the integrator's, not a missed contact's);\n"
+           "                      dam_incremental always runs ng\n"
+           "  --radius R, --sort S, --passes K   the neighborhood grid's, as for sweep\n"
+           "                      (dam_incremental's incremental sort uses --passes)\n"
+           "  --long-steps N      long_run steps (default %d, as the stability issue asks)\n"
+           "  --sweep-steps N     steps per dt_sweep trial (default %d)\n"
+           "  --sample-every N    steps between samples of the metrics (default %d: every\n"
+           "                      criterion at every step; a larger N runs faster but can\n"
+           "                      miss a peak between samples)\n"
+           "  --scenarios A,B     run only these scenarios (default all)\n"
+           "  Columns: scenario,integrator,dims,particles,steps,time_step,result,nonfinite,\n"
+           "  escaped,max_penetration,energy_drift,detail, then method,radius_cells,sort,passes.\n"
+           "  nonfinite, escaped (particles outside the box) and max_penetration (R) are the\n"
+           "  largest sampled, energy_drift = (E_end - E_0) / |E_0| (total energy, unit masses).\n"
+           "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
+           "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
+           "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
+           "  SYMPLECTIC and VERLET the same physics in physical units, those values / 0.5\n"
+           "  (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep keeps that\n"
+           "  physics at every dt: the physical integrators keep their values and EULER gets\n"
+           "  them times dt, so all three integrate the same system.\n"
+           "  Scenarios (rows per dims, and per integrator except the last two):\n",
+           BENCH_DEFAULT_STRESS_PARTICLES, BENCH_DEFAULT_LONG_STEPS, BENCH_DEFAULT_SWEEP_STEPS,
+           BENCH_DEFAULT_STRESS_SAMPLE_EVERY);
+    fputs(""
+          "    long_run        paper scene, --long-steps steps: penetration < 0.5 R and total\n"
+          "                    energy <= E_0 + 1% of |E_0| at every sample\n"
+          "    dt_sweep        paper scene, dt = 0.125 * sqrt(2)^k up to 4, ascending, until\n"
+          "                    the first unstable one, then 3 geometric bisections between the\n"
+          "                    last stable and the first unstable dt (to ~4%); stable:\n"
+          "                    --sweep-steps steps, penetration < 1 R; time_step = the largest\n"
+          "                    stable dt; pass when that is >= 0.5, the default; detail lists\n"
+          "                    the series\n"
+          "    coincident      1,024 particles at the box centre, gravity off (so that it judges\n"
+          "                    the separation, not a pile's weight), 1,000 steps: separated\n"
+          "                    (penetration < 1 R) at some sample within them\n"
+          "    compression     paper scene with R set so its lattice just fills the final box;\n"
+          "                    the box closes linearly to half its width over 2,000 steps\n"
+          "    injection       random scene at 5 x 2R/dt, even ids toward their nearest wall,\n"
+          "                    odd ids toward the centre, 1,000 steps\n"
+          "    dam_incremental the dam on ng with the incremental sort beside the full sort,\n"
+          "                    1,000 steps: recall within 0.005 of the full sort's at every\n"
+          "                    sample; when it falls behind, detail says how many passes\n"
+          "                    (doubling, up to 16) keep up\n"
+          "    nan_state       NaN/+Inf in pos, -Inf/NaN in vel: each write_state rejected with\n"
+          "                    INVALID_ARG, read_state bitwise unchanged, and 10 steps later\n"
+          "                    equal to a sim that got no bad write\n"
+          "    param_bounds    every parameter just outside ngrid_param_bounds (integers lo-1,\n"
+          "                    hi+1; floats the next double outside, NaN, +-Inf), the wrong kind,\n"
+          "                    unknown parameters, a box no wider than 2R: each INVALID_ARG with\n"
+          "                    the value unchanged\n"
+          "\n",
+          stdout);
+}
+
+void bench_stress_defaults(bench_options *opt) {
+    opt->particles = BENCH_DEFAULT_STRESS_PARTICLES;
+    opt->sample_every = BENCH_DEFAULT_STRESS_SAMPLE_EVERY;
 }

@@ -265,3 +265,31 @@ int bench_sweep_main(const bench_options *opt) {
     }
     return bench_session_close(&s);
 }
+
+/* Its section of --help. */
+void bench_sweep_help(void) {
+    fputs("sweep options:\n"
+          "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
+          "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
+          "  --table1            write the paper's Table 1 instead: particles,uniform_grid_ms,\n"
+          "                      neighborhood_grid_ms,speedup,contact_recall, then the\n"
+          "                      neighborhood grid's recall_min,recall_mean,penetration_max,\n"
+          "                      force_error_mean,samples, and box,radius_cells,recall_target,\n"
+          "                      radius_chosen,fallback_steps,ug_penetration_max. Runs ug once\n"
+          "                      per count and ng twice, one row each: at the options' setting\n"
+          "                      (the library's defaults) and at the paper's fixed r = 4; with\n"
+          "                      --radius only at that radius\n"
+          "  Long-format columns (sweep, pareto) end, after the subcommand's own, with the\n"
+          "  run-long ones: recall_min,recall_mean (contact recall over the samples where it is\n"
+          "  defined, i.e. the state has contacts), penetration_max (R), force_error_mean,\n"
+          "  samples (the count recall_min/mean are over), box, radius_chosen (NG_RADIUS at the\n"
+          "  end), fallback_steps (steps the library ran its exact fallback), recall_target,\n"
+          "  lattice (read back from the sim; '-' without a lattice), warmup, tail, sample_every,\n"
+          "  box_half (b), scene_fill (the scene's bounding box over the box, by volume, at the\n"
+          "  start), ke_timed_start,ke_timed_end (kinetic energy at the timed window's ends:\n"
+          "  is it moving?), ms_sample (mean wall ms of one sample: what the exact comparison\n"
+          "  costs, kept out of ms_step_*), window_chosen (the window's radius per lattice\n"
+          "  axis at the end, XxYxZ; radius_chosen is the largest).\n"
+          "\n",
+          stdout);
+}

@@ -142,3 +142,27 @@ int bench_track_main(const bench_options *opt) {
         track_method(&s, &cfgs[m]);
     return bench_session_close(&s);
 }
+
+/* Its section of --help. */
+void bench_track_help(void) {
+    printf("track options:\n"
+           "  --particles N       particle count (default %u)\n"
+           "  --method M          ng|ug|brute|both (default both), one run each\n"
+           "  One row per sampled step (0, every --sample-every, the last): format_version,\n"
+           "  lib_version,device,scene,dims,method,particles,radius_cells,sort,passes,\n"
+           "  integrator,box, then step,recall,penetration,kinetic_energy,ms_step (mean wall\n"
+           "  ms per step, each drained, since the previous sample; empty at step 0),\n"
+           "  recall_estimate (the library's own, empty before its first check),radius (in\n"
+           "  use: the window's largest),fallback_steps,recall_target,lattice,window (the\n"
+           "  window's radius per axis, XxYxZ).\n"
+           "\n",
+           BENCH_DEFAULT_TRACK_PARTICLES);
+}
+
+/* No warm-up and no tail: every step is tracked. */
+void bench_track_defaults(bench_options *opt) {
+    opt->steps = BENCH_DEFAULT_TRACK_STEPS;
+    opt->warmup = 0;
+    opt->tail = 0;
+    opt->particles = BENCH_DEFAULT_TRACK_PARTICLES;
+}
