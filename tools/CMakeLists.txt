@@ -20,7 +20,9 @@ add_executable(ngrid-bench
   bench/bench_track.c
   bench/bench_skip.c
   bench/bench_stress.c
+  bench/bench_stress_physics.c
   bench/bench_stress_input.c
+  bench/bench_stress_run.c
   bench/bench_devices.c
   bench/bench_roofline.c
   common/scene_box.c

@@ -8,24 +8,21 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define NAN_STEPS 10 /* before the bad writes, and again after them */
-
 static int states_equal(const float *a, const float *b, size_t values) {
     return memcmp(a, b, values * sizeof(float)) == 0;
 }
 
-void stress_nan_state(struct stress *st, int dims) {
-    const uint32_t n = st->opt->particles;
-    const size_t values = (size_t)n * dims;
-    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
-    struct stress_setup su;
-    struct stress_hook hu[2];
+void stress_nan_state(struct stress *st, const struct stress_run *run) {
+    const uint32_t n = run->particles;
+    const int steps = run->steps;
+    const size_t values = (size_t)n * run->dims;
+    struct stress_setup su = run->su;
     ngrid_sim *sim[2] = {NULL, NULL};
     float *pos = malloc(values * sizeof(float)), *vel = malloc(values * sizeof(float));
     float *bad = malloc(values * sizeof(float)), *pos2 = malloc(values * sizeof(float));
     float *vel2 = malloc(values * sizeof(float));
     struct stress_row r;
-    char label[96], what[128] = "", fails[400] = "";
+    char what[128] = "", fails[400] = "";
     const float nan = (float)NAN, inf = (float)INFINITY;
     /* Which array gets the bad value, where, and what. */
     struct {
@@ -45,21 +42,16 @@ void stress_nan_state(struct stress *st, int dims) {
     cases[3].in_vel = 1, cases[3].at = values - 1, cases[3].value = nan,
     cases[3].name = "NaN in vel";
 
-    memset(&su, 0, sizeof(su));
-    su.integrator = NGRID_INTEGRATOR_EULER;
-    su.dt = 0.5;
-    stress_label(label, sizeof(label), SC_NAN_STATE, 0, dims);
-    bench_progress_row(&st->s.progress, label, 2.0 * NAN_STEPS * n);
     if (!pos || !vel || !bad || !pos2 || !vel2) {
-        bench_progress_note(&st->s.progress, "%s: out of host memory", label);
+        bench_progress_note(&st->s.progress, "%s: out of host memory", run->label);
         st->s.runs_failed++;
         goto done;
     }
     /* Two sims, the same scene and steps: the second gets no bad writes. */
     for (k = 0; k < 2; k++) {
-        bench_config c = cfg;
-        if (stress_open_run(st, &c, &su, &hu[k], label, &sim[k]) != NGRID_OK) goto done;
-        status = ngrid_sim_step(sim[k], NAN_STEPS);
+        bench_config c = run->cfg;
+        if (stress_open_run(st, run, &c, &su, &sim[k]) != NGRID_OK) goto done;
+        status = ngrid_sim_step(sim[k], (uint32_t)steps);
         if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
         if (status != NGRID_OK) {
             snprintf(what, sizeof(what), "ngrid_sim_step");
@@ -98,7 +90,7 @@ void stress_nan_state(struct stress *st, int dims) {
     }
     /* Nothing hidden changed either: both sims step on alike. */
     for (k = 0; k < 2 && status == NGRID_OK; k++) {
-        status = ngrid_sim_step(sim[k], NAN_STEPS);
+        status = ngrid_sim_step(sim[k], (uint32_t)steps);
         if (status == NGRID_OK) status = ngrid_sim_finish(sim[k]);
     }
     if (status == NGRID_OK) status = ngrid_sim_read_state(sim[0], pos, vel, n);
@@ -115,8 +107,8 @@ void stress_nan_state(struct stress *st, int dims) {
         snprintf(what, sizeof(what), "measuring");
         goto failed;
     }
-    stress_row_init(&r, stress_scenario_names[SC_NAN_STATE], 0, dims, n, &cfg);
-    r.steps = 2 * NAN_STEPS;
+    stress_row_init(&r, run, &run->cfg);
+    r.steps = 2 * steps;
     r.time_step = su.dt;
     r.has_metrics = 1;
     r.nonfinite = nf;
@@ -126,7 +118,7 @@ void stress_nan_state(struct stress *st, int dims) {
     snprintf(r.detail, sizeof(r.detail),
              "%d of 4 bad writes (NaN/+Inf in pos, -Inf/NaN in vel) rejected with INVALID_ARG, "
              "%d of 4 left the state bitwise unchanged; %d steps on, it %s a sim that got none%s%s",
-             rejected, unchanged, NAN_STEPS, twin_equal ? "equals" : "DIFFERS from",
+             rejected, unchanged, steps, twin_equal ? "equals" : "DIFFERS from",
              fails[0] ? "; " : "", fails);
     ngrid_sim_destroy(sim[0]);
     ngrid_sim_destroy(sim[1]);
@@ -136,7 +128,7 @@ void stress_nan_state(struct stress *st, int dims) {
 failed:
     ngrid_sim_destroy(sim[1]);
     sim[1] = NULL;
-    stress_run_failed(st, sim[0], cfg.method, label, status, what);
+    stress_run_failed(st, sim[0], run, status, what);
     sim[0] = NULL;
 done:
     ngrid_sim_destroy(sim[0]);
@@ -185,25 +177,18 @@ static void expect_rejected(ngrid_sim *sim, int param, int is_int, int as_int, d
     }
 }
 
-void stress_param_bounds(struct stress *st, int dims) {
-    const uint32_t n = st->opt->particles;
-    bench_config cfg = stress_config(st, NGRID_INTEGRATOR_EULER, dims, NGRID_SCENE_PAPER, n);
-    struct stress_setup su;
-    struct stress_hook hu;
+void stress_param_bounds(struct stress *st, const struct stress_run *run) {
+    bench_config cfg = run->cfg;
+    struct stress_setup su = run->su;
     struct bounds_tally t;
     struct stress_row r;
     ngrid_sim *sim;
-    char label[96], what[128] = "";
+    char what[128] = "";
     int param, status;
     double nf = 0, box_max = 0, radius = 0;
 
-    memset(&su, 0, sizeof(su));
     memset(&t, 0, sizeof(t));
-    su.integrator = NGRID_INTEGRATOR_EULER;
-    su.dt = 0.5;
-    stress_label(label, sizeof(label), SC_PARAM_BOUNDS, 0, dims);
-    bench_progress_row(&st->s.progress, label, (double)n);
-    if (stress_open_run(st, &cfg, &su, &hu, label, &sim) != NGRID_OK) return;
+    if (stress_open_run(st, run, &cfg, &su, &sim) != NGRID_OK) return;
     /* Every parameter the library knows (integer ones are 1xx, float 2xx). */
     for (param = 100; param < 300; param++) {
         double lo, hi;
@@ -235,16 +220,16 @@ void stress_param_bounds(struct stress *st, int dims) {
         expect_rejected(sim, NGRID_PARAM_BOX_MIN, 0, 0, box_max - radius, &t);
     }
     /* And it still runs. */
-    if (status == NGRID_OK) status = ngrid_sim_step(sim, 1);
+    if (status == NGRID_OK) status = ngrid_sim_step(sim, (uint32_t)run->steps);
     if (status == NGRID_OK) status = ngrid_sim_finish(sim);
     if (status == NGRID_OK) status = ngrid_sim_measure(sim, NGRID_METRIC_NONFINITE, &nf);
     if (status != NGRID_OK) {
         snprintf(what, sizeof(what), "stepping after the rejected values");
-        stress_run_failed(st, sim, cfg.method, label, status, what);
+        stress_run_failed(st, sim, run, status, what);
         return;
     }
-    stress_row_init(&r, stress_scenario_names[SC_PARAM_BOUNDS], 0, dims, n, &cfg);
-    r.steps = 1;
+    stress_row_init(&r, run, &run->cfg);
+    r.steps = run->steps;
     r.has_metrics = 0;
     r.pass = t.rejected == t.tried && nf == 0;
     snprintf(r.detail, sizeof(r.detail),
