@@ -2,13 +2,11 @@
 # NGRID_BUILD_VIEWER is ON (tools/CMakeLists.txt defaults it ON when glfw3,
 # OpenGL and PNG are found); the library never depends on any of them.
 # GL entry points are loaded at run time with glfwGetProcAddress (gl_loader.c).
+# It uses the public ngrid API only (devices, names, sims): no OpenCL of its own.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(GLFW3 REQUIRED IMPORTED_TARGET glfw3)
 find_package(OpenGL REQUIRED)
 find_package(PNG REQUIRED)
-if(NOT TARGET OpenCL::OpenCL)
-  find_package(OpenCL REQUIRED)
-endif()
 
 add_executable(ngrid-view
   view_main.c
@@ -17,7 +15,6 @@ add_executable(ngrid-view
   view_camera.c
   view_render.c
   view_sim.c
-  view_interop.c
   view_screenshot.c
   gl_loader.c
   ../common/scene_box.c
@@ -29,9 +26,7 @@ set_target_properties(ngrid-view PROPERTIES
   C_STANDARD_REQUIRED ON
   C_EXTENSIONS OFF
 )
-target_compile_definitions(ngrid-view PRIVATE CL_TARGET_OPENCL_VERSION=120)
-target_link_libraries(ngrid-view PRIVATE ngrid PkgConfig::GLFW3 OpenGL::GL PNG::PNG
-                                         OpenCL::OpenCL)
+target_link_libraries(ngrid-view PRIVATE ngrid PkgConfig::GLFW3 OpenGL::GL PNG::PNG)
 if(UNIX)
   target_link_libraries(ngrid-view PRIVATE m)
 endif()

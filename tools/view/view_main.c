@@ -7,14 +7,18 @@
 
 #include "tool_names.h"
 #include "view_app.h"
-#include "view_interop.h"
 #include "view_screenshot.h"
 #include "view_window.h"
 
 #define TITLE_PERIOD_S 1.0 /* title and recall refresh */
 
-/* The fallback data path (and today the only one, see view_interop.h): the
- * state read once per frame straight into the mapped vertex buffer. */
+/* The data path: the state read once per frame straight into the mapped
+ * vertex buffer. Where the device offers cl_khr_gl_sharing, the state could
+ * go straight into a GL buffer shared with OpenCL, with no copy through the
+ * host, but the public ngrid API has no call for that (it would need the
+ * context created with the GL context's properties and a function such as
+ * ngrid_sim_read_state_gl); the viewer uses that API only, so it does not
+ * ask OpenCL whether the device could. */
 static int upload_frame(view_app *app) {
     float *pos, *value, top = 0.0f;
     if (view_render_map(&app->renderer, app->sim.count, &pos, &value) != 0) {
@@ -100,7 +104,10 @@ int main(int argc, char **argv) {
         return 1;
     }
     if (view_sim_open(&app.sim, &app.opt) == 0) {
-        view_interop_report(ngrid_context_device_name(app.sim.ctx));
+        fprintf(stderr,
+                "ngrid-view: device %s; data path: read_state into a mapped buffer (the ngrid "
+                "API has no shared-buffer call yet)\n",
+                ngrid_context_device_name(app.sim.ctx));
         view_camera_reset(&app.cam, (int)app.sim.dims, app.sim.box_lo, app.sim.box_hi);
         if (!app.opt.frames) {
             fprintf(stderr, "ngrid-view: %s, %s scene; press h for the keys\n",
