@@ -1,7 +1,8 @@
 # ngrid-bench: the command line benchmarker (its CLI and CSV: ngrid-bench --help).
-# It uses only the public header and links the public `ngrid` target; the
-# device listing also reads a few OpenCL device properties directly, and
-# roofline runs its own two kernels on the library's device.
+# It uses only the public header and links the public `ngrid` target, and
+# lists and chooses devices through that API. It links OpenCL for what the
+# API does not give (bench/bench_cl.c): the devices listing's type, compute
+# units and memory, and the device roofline runs its own two kernels on.
 if(NOT TARGET OpenCL::OpenCL)
   find_package(OpenCL REQUIRED)
 endif()
@@ -24,6 +25,7 @@ add_executable(ngrid-bench
   bench/bench_stress_input.c
   bench/bench_stress_run.c
   bench/bench_devices.c
+  bench/bench_cl.c
   bench/bench_roofline.c
   common/scene_box.c
   common/tool_names.c

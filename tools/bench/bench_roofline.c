@@ -1,17 +1,14 @@
 /* ngrid-bench roofline: a streaming kernel's GB/s and an arithmetic kernel's
  * GFLOP/s on the library's --device, which the public API does not expose as
- * OpenCL: it is found again by its index and opened here directly. */
+ * OpenCL: it is found again by its index (bench_cl.c) and opened here
+ * directly, the bench's only OpenCL work of its own. */
 #include "bench.h"
+
+#include "bench_cl.h"
 
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-
-#ifdef __APPLE__
-#include <OpenCL/opencl.h>
-#else
-#include <CL/cl.h>
-#endif
 
 /* fma8's flops per work-item: FMA_ITERS x FMA_ACCS accumulators x 8 lanes x 2. */
 #define FMA_ITERS 2048
@@ -40,22 +37,6 @@ static const char roofline_source[] =
     "    float8 t = ((a0 + a1) + (a2 + a3)) + ((a4 + a5) + (a6 + a7));\n"
     "    out[get_global_id(0)] = dot(t.lo + t.hi, (float4)(1.0f));\n"
     "}\n";
-
-/* The i-th device of every platform in order, as the library counts them. */
-static cl_device_id nth_cl_device(int index) {
-    cl_platform_id platforms[16];
-    cl_uint np = 0, p;
-    if (clGetPlatformIDs(16, platforms, &np) != CL_SUCCESS) return NULL;
-    for (p = 0; p < np && p < 16; p++) {
-        cl_device_id ids[64];
-        cl_uint nd = 0;
-        if (clGetDeviceIDs(platforms[p], CL_DEVICE_TYPE_ALL, 64, ids, &nd) != CL_SUCCESS) continue;
-        if (nd > 64) nd = 64;
-        if (index < (int)nd) return ids[index];
-        index -= (int)nd;
-    }
-    return NULL;
-}
 
 /* The index of the device the library chose (its name is chosen_name): the
  * index spec itself, else the first device of that name, which is the one the
@@ -153,7 +134,7 @@ int bench_roofline_main(const bench_options *opt) {
     bench_progress_begin(&s.progress, opt->quiet, 2, 2.0);
     bench_csv_header(&s.csv, roofline_columns);
     index = resolve_device(opt->device, ngrid_context_device_name(s.ctx));
-    if (index < 0 || !(dev = nth_cl_device(index))) err = CL_DEVICE_NOT_FOUND;
+    if (index < 0 || !(dev = bench_cl_device(index))) err = CL_DEVICE_NOT_FOUND;
     if (cl_failed(&s, err, "finding the library's device in OpenCL")) goto done;
     err = clGetDeviceInfo(dev, CL_DEVICE_MAX_COMPUTE_UNITS, sizeof cus, &cus, NULL);
     if (cl_failed(&s, err, "clGetDeviceInfo")) goto done;
