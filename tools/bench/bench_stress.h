@@ -142,9 +142,6 @@ int stress_watched_run(struct stress *st, const struct stress_run *run, bench_co
                        struct stress_setup *su, int steps, const struct criteria *c,
                        const struct run_hooks *hooks, struct watch *w);
 
-/* The metrics now. */
-int stress_take_sample(ngrid_sim *sim, struct sample *x, char *what, size_t cap);
-
 /* Sets a float parameter; on failure what names it. */
 int stress_set_f(ngrid_sim *sim, int param, double value, const char *name, char *what, size_t cap);
 
@@ -157,13 +154,10 @@ void stress_row_init(struct stress_row *r, const struct stress_run *run, const b
 /* The row's metrics and steps from the samples w. */
 void stress_row_from_watch(struct stress_row *r, const struct watch *w);
 
-/* The row of a watched run of run's steps at its time step: it passes when
- * no criterion failed and every step ran. */
-void stress_watched_row(struct stress_row *r, const struct stress_run *run, const struct watch *w);
-
 /* The usual scenario: one watched run of run's steps on its config under its
  * criteria, with the set-up su (run's, copied by the caller; the run fills
- * in the radius and box) and hooks, and its row (stress_watched_row). On
+ * in the radius and box) and hooks, and its row, which passes when no criterion failed and every
+ * step ran. On
  * failure the run is reported and its status returned. */
 int stress_watched_scenario(struct stress *st, const struct stress_run *run,
                             struct stress_setup *su, const struct run_hooks *hooks, struct watch *w,

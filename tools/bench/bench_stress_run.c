@@ -187,7 +187,7 @@ static const int sample_metrics[4] = {NGRID_METRIC_NONFINITE, NGRID_METRIC_ESCAP
 static const char *const sample_names[4] = {"nonfinite", "escaped", "max_penetration",
                                             "total energy"};
 
-int stress_take_sample(ngrid_sim *sim, struct sample *x, char *what, size_t cap) {
+static int take_sample(ngrid_sim *sim, struct sample *x, char *what, size_t cap) {
     double v[4];
     int k, status = NGRID_OK;
     for (k = 0; k < 4 && status == NGRID_OK; k++) {
@@ -255,7 +255,7 @@ double stress_relative_change(double e0, double e1) {
 static int watch_sample(ngrid_sim *sim, int step, const struct criteria *c,
                         const struct run_hooks *hooks, struct sample *x, struct watch *w,
                         char *what, size_t cap) {
-    int status = stress_take_sample(sim, x, what, cap);
+    int status = take_sample(sim, x, what, cap);
     if (status != NGRID_OK) return status;
     watch_add(w, x, step, c);
     if (hooks && hooks->per_sample)
@@ -444,7 +444,8 @@ void stress_row_from_watch(struct stress_row *r, const struct watch *w) {
     r->drift = stress_relative_change(w->first.energy, w->last.energy);
 }
 
-void stress_watched_row(struct stress_row *r, const struct stress_run *run, const struct watch *w) {
+/* The row of a watched run of run's steps at its time step. */
+static void watched_row(struct stress_row *r, const struct stress_run *run, const struct watch *w) {
     stress_row_init(r, run, &run->cfg);
     stress_row_from_watch(r, w);
     r->time_step = run->su.dt;
@@ -456,7 +457,7 @@ int stress_watched_scenario(struct stress *st, const struct stress_run *run,
                             struct stress_row *r) {
     bench_config cfg = run->cfg;
     int status = stress_watched_run(st, run, &cfg, su, run->steps, &run->sc->criteria, hooks, w);
-    if (status == NGRID_OK) stress_watched_row(r, run, w);
+    if (status == NGRID_OK) watched_row(r, run, w);
     return status;
 }
 
