@@ -108,12 +108,17 @@ typedef struct bench_options {
  * that lists them (the dispatch, the usage errors and --help all read it). */
 typedef struct bench_command {
     const char *name;
-    const char *summary; /* its paragraph in --help's list, continuation lines indented 12 */
-    int (*run)(const struct bench_options *opt); /* returns the process exit code */
-    void (*help)(void);                          /* prints its section of --help; NULL: none */
-    unsigned options; /* the BENCH_OPT_BITs it takes (help and version: all do) */
-    void (*defaults)(
-        struct bench_options *opt); /* what differs from the common ones; may be NULL */
+    /* Its paragraph in --help's list, continuation lines indented 12. */
+    const char *summary;
+    /* Runs it; returns the process exit code. */
+    int (*run)(const struct bench_options *opt);
+    /* Prints its section of --help; NULL: none. */
+    void (*help)(void);
+    /* The BENCH_OPT_BITs it takes; any other option is refused (help and
+     * version: every command takes them). */
+    unsigned options;
+    /* Sets the defaults that differ from the common ones; may be NULL. */
+    void (*defaults)(struct bench_options *opt);
 } bench_command;
 
 /* Fills opt with the defaults of cmd, then parses argv[0..argc-1] (the
