@@ -5,6 +5,8 @@
  * bench_stress_physics.c and bench_stress_input.c. */
 #include "bench_stress.h"
 
+#include "tool_names.h"
+
 #include <stdio.h>
 #include <string.h>
 
@@ -136,8 +138,8 @@ static int parse_scenarios(const char *text) {
 }
 
 int bench_stress_main(const bench_options *opt) {
-    static const int integrators[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
-                                       NGRID_INTEGRATOR_VERLET};
+    /* Per integrator: each of the tools' (euler, symplectic, verlet), or --integrator's. */
+    const int integrators = (int)tool_integrators.count;
     struct stress st;
     struct stress_run run;
     int mask, dims_list[2], dims_count = 0, sc, d, i, code;
@@ -158,7 +160,8 @@ int bench_stress_main(const bench_options *opt) {
     }
     for (sc = 0; sc < SCENARIO_COUNT; sc++)
         if (mask & (1 << sc))
-            rows += dims_count * (scenarios[sc].per_integrator && !opt->integrator_given ? 3 : 1);
+            rows += dims_count *
+                    (scenarios[sc].per_integrator && !opt->integrator_given ? integrators : 1);
     if (bench_session_open(&st.s, opt) != 0) return 1;
     bench_progress_begin(&st.s.progress, opt->quiet, rows, (double)rows * opt->particles);
     bench_csv_header(&st.s.csv, stress_columns);
@@ -166,10 +169,10 @@ int bench_stress_main(const bench_options *opt) {
         const struct stress_scenario *scenario = &scenarios[sc];
         if (!(mask & (1 << sc))) continue;
         for (d = 0; d < dims_count; d++) {
-            for (i = 0; i < 3; i++) {
+            for (i = 0; i < integrators; i++) {
                 const int integ = !scenario->per_integrator ? 0
                                   : opt->integrator_given   ? opt->integrator
-                                                            : integrators[i];
+                                                            : tool_integrators.entries[i].value;
                 if ((!scenario->per_integrator || opt->integrator_given) && i > 0) break;
                 stress_begin(&st, scenario, integ, dims_list[d], &run);
                 scenario->run(&st, &run);
