@@ -1,7 +1,8 @@
 # ngrid-bench: the command line benchmarker (its CLI and CSV: ngrid-bench --help).
-# It uses only the public header and links the public `ngrid` target; the
-# device listing also reads a few OpenCL device properties directly, and
-# roofline runs its own two kernels on the library's device.
+# It uses only the public header and links the public `ngrid` target, and
+# lists and chooses devices through that API. It links OpenCL for what the
+# API does not give (bench/bench_cl.c): the devices listing's type, compute
+# units and memory, and the device roofline runs its own two kernels on.
 if(NOT TARGET OpenCL::OpenCL)
   find_package(OpenCL REQUIRED)
 endif()
@@ -20,12 +21,17 @@ add_executable(ngrid-bench
   bench/bench_track.c
   bench/bench_skip.c
   bench/bench_stress.c
+  bench/bench_stress_physics.c
   bench/bench_stress_input.c
+  bench/bench_stress_run.c
   bench/bench_devices.c
+  bench/bench_cl.c
   bench/bench_roofline.c
   common/scene_box.c
+  common/tool_names.c
 )
-# common/: what the bench and the viewer share (the scene box rule).
+# common/: what the bench and the viewer share (the scene box rule, the name
+# tables).
 target_include_directories(ngrid-bench PRIVATE common)
 set_target_properties(ngrid-bench PROPERTIES
   C_STANDARD 99

@@ -71,22 +71,22 @@ def test_status_string():
         ngrid.status_string(2**40)
 
 
-def test_method_names():
-    lo, hi = ngrid.param_bounds(ngrid.PARAM_METHOD)
-    names = [ngrid.method_name(m) for m in range(int(lo), int(hi) + 1)]
-    assert names == ["ng", "ug", "brute"]
-    assert ngrid.method_name(ngrid.METHOD_UNIFORM_GRID) == "ug"
-    assert ngrid.method_name(int(hi) + 1) is None and ngrid.method_name(0) is None
-    with pytest.raises(ValueError):
-        ngrid.method_name(2**40)
-
-
 def test_error_names_and_text():
     err = ngrid.NgridError(ngrid.ERR_STATE, "the library's words", "ngrid_sim_step")
     assert err.status_name == "ERR_STATE"
     assert str(err) == "ngrid_sim_step: %s (-7): the library's words" % ngrid.status_string(-7)
     assert ngrid.NgridError(-99, "x").status_name == ""
     assert isinstance(err, RuntimeError)
+
+
+def test_method_name():
+    assert ngrid.method_name(ngrid.METHOD_NEIGHBORHOOD_GRID) == "ng"
+    assert ngrid.method_name("UNIFORM_GRID") == "ug"
+    assert ngrid.method_name("brute_force") == "brute"
+    with pytest.raises(ValueError):
+        ngrid.method_name(0)
+    with pytest.raises(ValueError):
+        ngrid.method_name("SPHERE")
 
 
 def test_param_names():

@@ -3,6 +3,7 @@
 #include "bench.h"
 
 #include "scene_box.h"
+#include "tool_names.h"
 
 #include <stdio.h>
 #include <string.h>
@@ -46,7 +47,7 @@ void bench_lattice_shape_field(bench_csv *w, int method, const bench_metric *lat
     if (!bench_method_has_lattice(method))
         bench_csv_token(w, "-");
     else if (lattice->status == NGRID_OK)
-        bench_csv_token(w, bench_lattice_name((int)lattice->value));
+        bench_csv_token(w, tool_lattice_name((int)lattice->value));
     else
         bench_csv_empty(w);
 }
@@ -93,22 +94,22 @@ void bench_identity_fields(bench_session *s, const bench_config *cfg, int64_t ra
     bench_csv_int(w, BENCH_FORMAT_VERSION);
     bench_csv_token(w, ngrid_version_string());
     bench_csv_text(w, ngrid_context_device_name(s->ctx));
-    bench_csv_token(w, bench_scene_name(cfg->scene));
+    bench_csv_token(w, tool_scene_name(cfg->scene));
     bench_csv_int(w, cfg->dims);
-    bench_csv_token(w, bench_method_name(cfg->method));
+    bench_csv_token(w, tool_method_name(cfg->method));
     bench_csv_int(w, cfg->particles);
     /* The radius the run started with: the one asked, or the library's. */
     if (lattice)
         bench_csv_int(w, radius_start);
     else
         bench_csv_token(w, "-");
-    bench_csv_token(w, lattice ? bench_sort_name(cfg->sort) : "-");
+    bench_csv_token(w, lattice ? tool_sort_name(cfg->sort) : "-");
     /* Passes only mean something to the incremental sort. */
     if (lattice && cfg->sort == NGRID_SORT_INCREMENTAL)
         bench_csv_int(w, cfg->passes);
     else
         bench_csv_token(w, "-");
-    bench_csv_token(w, bench_integrator_name(cfg->integrator));
+    bench_csv_token(w, tool_integrator_name(cfg->integrator));
 }
 
 void bench_sweep_fields(bench_session *s, const bench_config *cfg, const bench_result *res) {
@@ -263,4 +264,32 @@ int bench_sweep_main(const bench_options *opt) {
             long_rows(&s, opt, opt->counts[c]);
     }
     return bench_session_close(&s);
+}
+
+/* Its section of --help. */
+void bench_sweep_help(void) {
+    fputs("sweep options:\n"
+          "  --counts A,B,...    particle counts (default 1024,2048,...,262144)\n"
+          "  --method M          ng|ug|brute|both (default both: ng and ug)\n"
+          "  --table1            write the paper's Table 1 instead: particles,uniform_grid_ms,\n"
+          "                      neighborhood_grid_ms,speedup,contact_recall, then the\n"
+          "                      neighborhood grid's recall_min,recall_mean,penetration_max,\n"
+          "                      force_error_mean,samples, and box,radius_cells,recall_target,\n"
+          "                      radius_chosen,fallback_steps,ug_penetration_max. Runs ug once\n"
+          "                      per count and ng twice, one row each: at the options' setting\n"
+          "                      (the library's defaults) and at the paper's fixed r = 4; with\n"
+          "                      --radius only at that radius\n"
+          "  Long-format columns (sweep, pareto) end, after the subcommand's own, with the\n"
+          "  run-long ones: recall_min,recall_mean (contact recall over the samples where it is\n"
+          "  defined, i.e. the state has contacts), penetration_max (R), force_error_mean,\n"
+          "  samples (the count recall_min/mean are over), box, radius_chosen (NG_RADIUS at the\n"
+          "  end), fallback_steps (steps the library ran its exact fallback), recall_target,\n"
+          "  lattice (read back from the sim; '-' without a lattice), warmup, tail, sample_every,\n"
+          "  box_half (b), scene_fill (the scene's bounding box over the box, by volume, at the\n"
+          "  start), ke_timed_start,ke_timed_end (kinetic energy at the timed window's ends:\n"
+          "  is it moving?), ms_sample (mean wall ms of one sample: what the exact comparison\n"
+          "  costs, kept out of ms_step_*), window_chosen (the window's radius per lattice\n"
+          "  axis at the end, XxYxZ; radius_chosen is the largest).\n"
+          "\n",
+          stdout);
 }
