@@ -3,12 +3,12 @@
 
 #include "method.h"
 
-/* By id; the first exact one is the metrics' reference and the
- * neighborhood grid's fallback. */
+/* By id, every id 1..NGRIDI_METHOD_LAST filled; the first exact one is the
+ * metrics' reference and the neighborhood grid's fallback. */
 static const ngridi_method *const methods[] = {
-    NULL, &ngridi_neighborhood_grid, /* NGRID_METHOD_NEIGHBORHOOD_GRID */
-    &ngridi_uniform_grid,            /* NGRID_METHOD_UNIFORM_GRID */
-    &ngridi_brute_force,             /* NGRID_METHOD_BRUTE_FORCE */
+    [NGRID_METHOD_NEIGHBORHOOD_GRID] = &ngridi_neighborhood_grid,
+    [NGRID_METHOD_UNIFORM_GRID] = &ngridi_uniform_grid,
+    [NGRID_METHOD_BRUTE_FORCE] = &ngridi_brute_force,
 };
 #define METHOD_SLOTS ((int)(sizeof methods / sizeof methods[0]))
 typedef char ngridi_method_table_matches_last[METHOD_SLOTS == NGRIDI_METHOD_LAST + 1 ? 1 : -1];
@@ -19,7 +19,7 @@ const ngridi_method *ngridi_method_of(int id) {
 
 const ngridi_method *ngridi_method_reference(void) {
     for (int id = 1; id < METHOD_SLOTS; id++)
-        if (methods[id]->exact) return methods[id];
+        if (methods[id] && methods[id]->exact) return methods[id];
     return NULL;
 }
 
@@ -45,5 +45,5 @@ int ngridi_method_search(ngrid_sim *sim, ngridi_state *st, int method) {
 
 void ngridi_methods_release(ngrid_sim *sim) {
     for (int id = 1; id < METHOD_SLOTS; id++)
-        if (methods[id]->release) methods[id]->release(sim);
+        if (methods[id] && methods[id]->release) methods[id]->release(sim);
 }
