@@ -136,6 +136,10 @@ struct ngrid_context {
     int program_count;
 };
 
+/* Search methods' ids run 1..NGRIDI_METHOD_LAST, NGRID_PARAM_METHOD's
+ * bounds (method.c checks its table against it). */
+#define NGRIDI_METHOD_LAST NGRID_METHOD_BRUTE_FORCE
+
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
 enum { NGRIDI_IPARAMS = 12 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
@@ -303,6 +307,10 @@ void ngridi_step_events_release(ngrid_sim *sim);
 int ngridi_event_span_ms(ngrid_context *ctx, cl_event first, cl_event last, double *ms);
 /* The largest work-group the kernel may run (at least 1). */
 size_t ngridi_work_group_limit(ngrid_context *ctx, cl_kernel kernel);
+/* Whether the vector-lane kernels run (ngrid_gather_rows, within its radius
+ * cap, and ngrid_hash_collide_lanes): the gather path resolved for the
+ * device (sim->gather_path, a test hook), spheres. */
+int ngridi_uses_lane_kernels(const ngrid_sim *sim);
 
 /* ---- device states (state.c) ---- */
 
@@ -535,10 +543,6 @@ int ngridi_sim_read_lattice(ngrid_sim *sim, float *pos4, float *vel4, size_t cel
 void ngridi_sim_set_sort_line_cap(ngrid_sim *sim, uint32_t cap);
 /* Forces one NGRIDI_SORT_PATH_* for every line (AUTO restores the choice). */
 void ngridi_sim_set_sort_path(ngrid_sim *sim, int path);
-/* Whether the vector-lane kernels run (ngrid_gather_rows, within its radius
- * cap, and ngrid_hash_collide_lanes): the gather path resolved for the
- * device, spheres (device.c). */
-int ngridi_uses_lane_kernels(const ngrid_sim *sim);
 /* Forces one NGRIDI_GATHER_PATH_* for both grids (ROWS still needs spheres,
  * and r <= NGRIDI_ROW_MAX_RADIUS for the NG; otherwise the per-cell kernels run). */
 void ngridi_sim_set_gather_path(ngrid_sim *sim, int path);

@@ -7,10 +7,6 @@
 
 #include "internal.h"
 
-/* Ids run 1..NGRIDI_METHOD_LAST, NGRID_PARAM_METHOD's bounds (method.c
- * checks its table against it). */
-#define NGRIDI_METHOD_LAST NGRID_METHOD_BRUTE_FORCE
-
 typedef struct ngridi_method {
     int id;           /* NGRID_METHOD_x: its index in the table */
     const char *name; /* ngrid_method_name: what the bench and the viewer take */
@@ -35,7 +31,8 @@ extern const ngridi_method ngridi_brute_force;
 
 /* The method with this id, or NULL. */
 const ngridi_method *ngridi_method_of(int id);
-/* The exact method the metrics measure against: the table's first. */
+/* The exact method the metrics measure against and the neighborhood grid
+ * falls back to: the table's first exact one. */
 const ngridi_method *ngridi_method_reference(void);
 /* The method a step's search runs: the reference while the neighborhood
  * grid falls back to it, else NGRID_PARAM_METHOD. */

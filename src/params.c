@@ -3,7 +3,7 @@
 #include <stddef.h>
 #include <string.h>
 
-#include "method.h"
+#include "internal.h"
 
 typedef struct param_info {
     int param;

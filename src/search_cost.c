@@ -1,11 +1,11 @@
 /* What each search costs on this device, for NGRID_PARAM_LEAST_COST: the
  * step before each recall check has its organize and gather timed on the
- * device (sim.c keeps the events), and the check books the time under the
- * uniform grid or the window's largest radius; from those the check asks whether
- * the uniform grid is the cheaper way to meet the recall target. */
+ * device (ngridi_enqueue keeps the events), and the check books the time
+ * under the exact fallback (the uniform grid) or the window's largest radius; from those the check
+ * asks whether the uniform grid is the cheaper way to meet the recall target. */
 #include <stdlib.h>
 
-#include "internal.h"
+#include "method.h"
 
 /* Steps between timings of the search not in use, as costs change with the
  * scene: one check interval in EXPLORE_STEPS runs the dearer one. */
@@ -32,7 +32,7 @@ int ngridi_cost_harvest(ngrid_sim *sim) {
     int status = ngridi_event_span_ms(sim->ctx, c->timed_first, c->timed_last, &ms);
     ngridi_check_release(sim);
     if (status != NGRID_OK) return status;
-    if (c->timed_method == NGRID_METHOD_UNIFORM_GRID) {
+    if (c->timed_method == ngridi_method_reference()->id) {
         c->ms_ug = blend(c->ms_ug, ms);
         c->ug_timed_at = sim->steps_done;
     } else {

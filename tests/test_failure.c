@@ -214,6 +214,28 @@ static void test_out_of_memory_step(void **state) {
     }
 }
 
+/* Brute force needs only its own overlap buffer: under the limit that
+ * fails the uniform grid part-way, it steps, and reserves none of the
+ * uniform grid's buffers (it used to, for their overlap buffer). */
+static void test_brute_force_needs_no_grid(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    long refs = context_refs(ctx);
+    const uint32_t n = 4096;
+    ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_METHOD, NGRID_METHOD_BRUTE_FORCE));
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_RANDOM, 21));
+    ngridi_context_set_memory_limit(ctx, (uint64_t)sim->cell_capacity * 4);
+    NGT_OK(ctx, ngrid_sim_step(sim, 2));
+    NGT_OK(ctx, ngrid_sim_finish(sim));
+    assert_null(sim->hash.keys[0]);
+    assert_null(sim->hash.cell_first);
+    assert_non_null(sim->state.overlap);
+    ngridi_context_set_memory_limit(ctx, 0);
+    ngrid_sim_destroy(sim);
+    expect_refs_back(ctx, refs);
+}
+
 static void test_destroy_after_failed_step(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     long refs = context_refs(ctx);
@@ -530,6 +552,7 @@ int main(void) {
     const struct CMUnitTest shared[] = {
         cmocka_unit_test(test_out_of_memory_create),
         cmocka_unit_test(test_out_of_memory_step),
+        cmocka_unit_test(test_brute_force_needs_no_grid),
         cmocka_unit_test(test_destroy_after_failed_step),
         cmocka_unit_test(test_rejections_keep_state),
     };
