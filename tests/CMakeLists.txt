@@ -249,3 +249,16 @@ if(TARGET ngrid-bench)
     set_tests_properties(test_bench PROPERTIES LABELS "bench;device" TIMEOUT 300)
 endif()
 # ---- end ngrid-bench, run-long ---------------------------------------------------
+
+# ---- layers (issue 18) -----------------------------------------------------------
+# tests/test_layers.py: no circle of cross-file calls in src/, the bench or the
+# viewer (tools/call_graph.py), and the graph finds one where there is one.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+    add_test(NAME test_layers COMMAND ${Python3_EXECUTABLE}
+             ${CMAKE_CURRENT_SOURCE_DIR}/test_layers.py ${PROJECT_SOURCE_DIR})
+else()
+    message(WARNING "python3 not found: test_layers will fail (run tools/setup.sh)")
+    add_test(NAME test_layers COMMAND ${CMAKE_COMMAND} -E false)
+endif()
+set_tests_properties(test_layers PROPERTIES LABELS "style")
