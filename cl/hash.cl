@@ -3,19 +3,9 @@
  * in chunks, cell ranges, and the 27-cell (9 in 2D) collide, a row of three
  * cells at a time (on CPUs a vector lane per record, ngrid_hash_collide_lanes). */
 
-#define RADIX_BITS 8
-#define RADIX_BINS (1u << RADIX_BITS)
-
-typedef struct ngrid_grid {
-    float origin;   /* box minimum, every axis */
-    float inv_cell; /* 1 / cell size */
-    uint size[4];   /* cells per axis (z is 1 in 2D), unused */
-    uint cell_count;
-} ngrid_grid;
-
 /* The cell of a position, clamped to the grid: outside the box means the
  * border cell, never a wrap-around. */
-inline int4 grid_cell(float4 p, ngrid_grid G) {
+inline int4 grid_cell(float4 p, ngridi_grid G) {
     float4 f = floor((p - (float4)(G.origin)) * G.inv_cell);
     int4 c = convert_int4_sat(f);
     c = clamp(c, (int4)(0), (int4)((int)G.size[0] - 1, (int)G.size[1] - 1, (int)G.size[2] - 1, 0));
@@ -26,13 +16,13 @@ inline int4 grid_cell(float4 p, ngrid_grid G) {
     return c;
 }
 
-inline uint grid_index(int4 c, ngrid_grid G) {
+inline uint grid_index(int4 c, ngridi_grid G) {
     return (uint)c.x + G.size[0] * ((uint)c.y + G.size[1] * (uint)c.z);
 }
 
 /* Cell per record; sentinels get cell_count so they sort last. */
 __kernel void ngrid_hash(__global const float4 *pos, __global uint *keys, __global uint *vals,
-                         uint records, uint particle_count, ngrid_grid G) {
+                         uint records, uint particle_count, ngridi_grid G) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i];
@@ -46,13 +36,13 @@ __kernel void ngrid_radix_count(__global const uint *keys, __global uint *hist, 
                                 uint chunk_len, uint chunk_count, uint shift) {
     uint chunk = get_global_id(0);
     if (chunk >= chunk_count) return;
-    uint counts[RADIX_BINS];
-    for (uint b = 0; b < RADIX_BINS; b++)
+    uint counts[NGRIDI_RADIX_BINS];
+    for (uint b = 0; b < NGRIDI_RADIX_BINS; b++)
         counts[b] = 0;
     uint end = min(records, (chunk + 1) * chunk_len);
     for (uint i = chunk * chunk_len; i < end; i++)
-        counts[(keys[i] >> shift) & (RADIX_BINS - 1)]++;
-    for (uint b = 0; b < RADIX_BINS; b++)
+        counts[(keys[i] >> shift) & (NGRIDI_RADIX_BINS - 1)]++;
+    for (uint b = 0; b < NGRIDI_RADIX_BINS; b++)
         hist[b * chunk_count + chunk] = counts[b];
 }
 
@@ -92,13 +82,13 @@ __kernel void ngrid_radix_scatter(__global const uint *keys_in, __global const u
                                   uint chunk_count, uint shift) {
     uint chunk = get_global_id(0);
     if (chunk >= chunk_count) return;
-    uint next[RADIX_BINS];
-    for (uint b = 0; b < RADIX_BINS; b++)
+    uint next[NGRIDI_RADIX_BINS];
+    for (uint b = 0; b < NGRIDI_RADIX_BINS; b++)
         next[b] = hist[b * chunk_count + chunk];
     uint end = min(records, (chunk + 1) * chunk_len);
     for (uint i = chunk * chunk_len; i < end; i++) {
         uint key = keys_in[i];
-        uint slot = next[(key >> shift) & (RADIX_BINS - 1)]++;
+        uint slot = next[(key >> shift) & (NGRIDI_RADIX_BINS - 1)]++;
         keys_out[slot] = key;
         vals_out[slot] = vals_in[i];
     }
@@ -132,7 +122,7 @@ __kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_f
 
 /* The 3x3 (x3) block of grid cells around p's, clipped to the grid: the
  * inclusive bounds per axis (z 0..0 in 2D). */
-inline void cell_block(float4 p, ngrid_grid G, int *x0, int *x1, int *y0, int *y1, int *z0,
+inline void cell_block(float4 p, ngridi_grid G, int *x0, int *x1, int *y0, int *y1, int *z0,
                        int *z1) {
     int4 c = grid_cell(p, G);
     *x0 = max(c.x - 1, 0);
@@ -152,7 +142,7 @@ inline void cell_block(float4 p, ngrid_grid G, int *x0, int *x1, int *y0, int *y
 __kernel void ngrid_hash_collide(__global const float4 *pos, __global const float4 *vel,
                                  __global float4 *impulse, __global uint *counts,
                                  __global float *overlap, __global const uint *cell_first,
-                                 uint records, ngrid_grid G, ngrid_physics P) {
+                                 uint records, ngridi_grid G, ngridi_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i];
@@ -197,24 +187,24 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
  * uniform grid has put in cell order. Every exact contact, counted both
  * ways, is binned by its per-axis lattice offset (|dx|, |dy|, |dz| in cells
  * between the two particles' lattice cells: cell_of, by id; lattice
- * lx x ly x ...), NG_CHECK_BINS bins per axis, the last holding the farther
- * ones (bin x + NG_CHECK_BINS (y + NG_CHECK_BINS z)). The pairs outside the
+ * lx x ly x ...), NGRIDI_CHECK_BINS bins per axis, the last holding the farther
+ * ones (bin x + NGRIDI_CHECK_BINS (y + NGRIDI_CHECK_BINS z)). The pairs outside the
  * window that touch, or come within `skin` of touching in neighbouring grid
  * cells (the near pairs the block holds), are listed both ways as (id,
- * other id, offset packed x | y << 8 | z << 16, each capped at 255) up to
+ * other id, NGRIDI_OFFSET_PACK of the offset, each axis capped) up to
  * `capacity`, their number in found_count[0] even past it. The histogram
  * is counted per work-group in local memory: most contacts fall in a few
  * bins. */
 #if NG_DIMS == 3
-#define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS * NG_CHECK_BINS)
+#define CHECK_HISTOGRAM (NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS)
 #else
-#define CHECK_HISTOGRAM (NG_CHECK_BINS * NG_CHECK_BINS)
+#define CHECK_HISTOGRAM (NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS)
 #endif
 
-inline uint offset_bin(int d) { return (uint)min(d, NG_CHECK_BINS - 1); }
+inline uint offset_bin(int d) { return (uint)min(d, NGRIDI_CHECK_BINS - 1); }
 
 inline void check_contacts(__global const float4 *pos, __global const uint *cell_first, uint i,
-                           ngrid_grid G, ngrid_physics P, __global const uint *cell_of, uint lx,
+                           ngridi_grid G, ngridi_physics P, __global const uint *cell_of, uint lx,
                            uint ly, int4 window, float skin, __local uint *hist,
                            __global uint *found, __global uint *found_count, uint capacity) {
     float4 p = pos[i];
@@ -241,15 +231,16 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
                 int dx = abs((int)(at % lx) - ox), dy = abs((int)((at / lx) % ly) - oy);
                 int dz = abs((int)(at / (lx * ly)) - oz);
                 if (touch)
-                    atomic_add(
-                        &hist[offset_bin(dx) +
-                              NG_CHECK_BINS * (offset_bin(dy) + NG_CHECK_BINS * offset_bin(dz))],
-                        2u);
+                    atomic_add(&hist[offset_bin(dx) +
+                                     NGRIDI_CHECK_BINS *
+                                         (offset_bin(dy) + NGRIDI_CHECK_BINS * offset_bin(dz))],
+                               2u);
                 if (in_window(dx, dy, dz, window)) continue;
                 /* Listed both ways: each owner completes its own impulse. */
                 uint slot = atomic_add(found_count, 2u);
-                uint offset =
-                    (uint)min(dx, 255) | (uint)min(dy, 255) << 8 | (uint)min(dz, 255) << 16;
+                uint offset = NGRIDI_OFFSET_PACK((uint)min(dx, NGRIDI_OFFSET_MAX),
+                                                 (uint)min(dy, NGRIDI_OFFSET_MAX),
+                                                 (uint)min(dz, NGRIDI_OFFSET_MAX));
                 if (slot + 1u < capacity) {
                     found[3 * slot] = id;
                     found[3 * slot + 1] = other;
@@ -264,7 +255,7 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
 }
 
 __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
-                               uint records, ngrid_grid G, ngrid_physics P,
+                               uint records, ngridi_grid G, ngridi_physics P,
                                __global const uint *cell_of, uint lx, uint ly, int4 window,
                                float skin, __global uint *bins, __global uint *found,
                                __global uint *found_count, uint capacity) {
@@ -282,7 +273,7 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
 }
 
 /* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
-#if NG_ROW_WIDTH == 16 /* metrics of a neighborhood-grid variant (its UG runs 8) */
+#if NG_ROW_WIDTH == 16 /* the neighborhood grid's (the UG runs at most 8) */
 #define LANES_OF(a, c)                                                                             \
     (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c, a[8].c, a[9].c,         \
            a[10].c, a[11].c, a[12].c, a[13].c, a[14].c, a[15].c)
@@ -307,7 +298,7 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
 __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global const float4 *vel,
                                        __global float4 *impulse, __global uint *counts,
                                        __global float *overlap, __global const uint *cell_first,
-                                       uint records, ngrid_grid G, ngrid_physics P) {
+                                       uint records, ngridi_grid G, ngridi_physics P) {
     uint base = get_global_id(0) * NG_ROW_WIDTH;
     if (base >= records) return;
     float4 own_p[NG_ROW_WIDTH], own_v[NG_ROW_WIDTH];
@@ -407,7 +398,7 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
 /* All pairs, tiled through local memory: the O(n^2) reference. */
 __kernel void ngrid_brute_collide(__global const float4 *pos, __global const float4 *vel,
                                   __global float4 *impulse, __global uint *counts,
-                                  __global float *overlap, uint records, ngrid_physics P,
+                                  __global float *overlap, uint records, ngridi_physics P,
                                   __local float4 *tile) {
     uint i = get_global_id(0), lid = get_local_id(0), lsz = get_local_size(0);
     /* The last group may reach past the records (a lattice of any shape):

@@ -1,15 +1,11 @@
 /* Metric reductions: per-particle values, then partial sums or maxima per
- * work-group that the host finishes in double precision. */
-
-#define METRIC_KINETIC 0
-#define METRIC_TOTAL 1
-#define METRIC_ESCAPED 2
-#define METRIC_NONFINITE 3
+ * work-group that the host finishes in double precision. Uses
+ * ngrid_shared.h's NGRIDI_VALUE_* and NGRIDI_REDUCE_*. */
 
 /* One value per record for an energy or a count; sentinels give 0. */
 __kernel void ngrid_metric_values(__global const float4 *pos, __global const float4 *vel,
                                   __global float *values, uint records, uint metric,
-                                  ngrid_physics P) {
+                                  ngridi_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i], v = dims_mask(vel[i]);
@@ -25,9 +21,9 @@ __kernel void ngrid_metric_values(__global const float4 *pos, __global const flo
         inside = inside && q.z >= P.box_min && q.z <= P.box_max;
 #endif
         switch (metric) {
-        case METRIC_KINETIC: value = kinetic; break;
-        case METRIC_TOTAL: value = kinetic - dot_dims(g, q); break;
-        case METRIC_ESCAPED: value = finite && !inside ? 1.0f : 0.0f; break;
+        case NGRIDI_VALUE_KINETIC: value = kinetic; break;
+        case NGRIDI_VALUE_TOTAL: value = kinetic - dot_dims(g, q); break;
+        case NGRIDI_VALUE_ESCAPED: value = finite && !inside ? 1.0f : 0.0f; break;
         default: value = finite ? 0.0f : 1.0f;
         }
     }
@@ -53,8 +49,9 @@ __kernel void ngrid_force_error_values(__global const float4 *a, __global const 
     values[2 * i + 1] = dot_dims(r, r);
 }
 
-/* Sum (op 0) or maximum (op 1) of `stride`-strided series: partial[g * stride
- * + s] reduces values[s], values[s + stride], ... over work-group g's span.
+/* Sum (NGRIDI_REDUCE_SUM) or maximum (NGRIDI_REDUCE_MAX) of `stride`-strided
+ * series: partial[g * stride + s] reduces values[s], values[s + stride], ...
+ * over work-group g's span.
  * Partial sums of up to a work-group's values stay exact for counts. */
 __kernel void ngrid_reduce(__global const float *values, uint count, uint stride, uint op,
                            __global float *partials, __local float *scratch) {
@@ -67,7 +64,8 @@ __kernel void ngrid_reduce(__global const float *values, uint count, uint stride
         for (uint half_size = lsz >> 1; half_size > 0; half_size >>= 1) {
             if (lid < half_size) {
                 float other = scratch[lid + half_size];
-                scratch[lid] = op == 0 ? scratch[lid] + other : max(scratch[lid], other);
+                scratch[lid] =
+                    op == NGRIDI_REDUCE_SUM ? scratch[lid] + other : max(scratch[lid], other);
             }
             barrier(CLK_LOCAL_MEM_FENCE);
         }

@@ -29,7 +29,7 @@ inline int in_window(int dx, int dy, int dz, int4 window) {
  * the record in cell j, if they touch. Sentinels sit at +inf and never do. */
 inline void visit(__global const float4 *pos, __global const float4 *vel, uint j, float4 p,
                   float4 v, uint id, float collide_dist, float4 *sum, uint *touching,
-                  ngrid_physics P) {
+                  ngridi_physics P) {
     float4 q = pos[j];
     float4 rel_pos = dims_mask(q - p), n;
     float dist;
@@ -39,34 +39,31 @@ inline void visit(__global const float4 *pos, __global const float4 *vel, uint j
     }
 }
 
-/* The structure-of-arrays copy of the lattice the vector paths read: x, y,
- * z, vx, vy, vz and the id's bits, each array `stride` floats with NG_ROW_PAD
- * cells of +inf before and after, so vector loads that reach past a row's or
- * the lattice's ends stay inside. NG_ROW_PAD comes with the build options
- * (NGRIDI_ROW_PAD, src/internal.h). */
-enum { ROW_PX, ROW_PY, ROW_PZ, ROW_VX, ROW_VY, ROW_VZ, ROW_ID };
-
+/* The structure-of-arrays copy of the lattice the vector paths read: the
+ * NGRIDI_SOA_* arrays, each `stride` floats with NGRIDI_ROW_PAD cells of +inf
+ * before and after, so vector loads that reach past a row's or the
+ * lattice's ends stay inside. */
 __kernel void ngrid_pack(__global const float4 *pos, __global const float4 *vel,
                          __global float *soa, uint stride, uint cells) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 p = pos[c], v = vel[c];
-    __global float *at = soa + NG_ROW_PAD + c;
-    at[ROW_PX * stride] = p.x;
-    at[ROW_PY * stride] = p.y;
-    at[ROW_VX * stride] = v.x;
-    at[ROW_VY * stride] = v.y;
+    __global float *at = soa + NGRIDI_ROW_PAD + c;
+    at[NGRIDI_SOA_PX * stride] = p.x;
+    at[NGRIDI_SOA_PY * stride] = p.y;
+    at[NGRIDI_SOA_VX * stride] = v.x;
+    at[NGRIDI_SOA_VY * stride] = v.y;
 #if NG_DIMS == 3
-    at[ROW_PZ * stride] = p.z;
-    at[ROW_VZ * stride] = v.z;
+    at[NGRIDI_SOA_PZ * stride] = p.z;
+    at[NGRIDI_SOA_VZ * stride] = v.z;
 #endif
-    at[ROW_ID * stride] = p.w;
+    at[NGRIDI_SOA_ID * stride] = p.w;
 }
 
 /* Bound on the squared distance of any touching pair (the box's corner for
  * boxes), a hair over, so the exact test alone decides. */
-inline float touch_guard(float collide_dist, ngrid_physics P) {
-    float corner = SHAPE(P) == SHAPE_BOX ? (float)NG_DIMS : 1.0f;
+inline float touch_guard(float collide_dist, ngridi_physics P) {
+    float corner = SHAPE(P) == NGRIDI_SHAPE_BOX ? (float)NG_DIMS : 1.0f;
     return collide_dist * collide_dist * corner * 1.0001f;
 }
 
@@ -77,7 +74,7 @@ inline void visit_row(__global const float4 *pos, __global const float4 *vel,
                       __global const float *px, __global const float *py, __global const float *pz,
                       uint row, int x, int x_end, uint c, float4 p, float4 v, uint id,
                       float collide_dist, float guard, float4 *sum, uint *touching,
-                      ngrid_physics P) {
+                      ngridi_physics P) {
     const int8 lane = (int8)(0, 1, 2, 3, 4, 5, 6, 7);
     for (; x <= x_end; x += 8) {
         uint first = row + (uint)x;
@@ -99,14 +96,10 @@ inline void visit_row(__global const float4 *pos, __global const float4 *vel,
     }
 }
 
-/* From this x radius on, rows of the window are tested eight cells at a
- * time (2r + 1 >= 7 fills a float8); below it the scalar window is faster. */
-#define ROW_PREFILTER_RADIUS 3
-
 __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *vel,
                            __global const float *soa, uint stride, __global float4 *impulse,
                            __global uint *counts, uint lx, uint ly, uint lz, int4 window,
-                           ngrid_physics P) {
+                           ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= lx * ly * lz) return;
     float4 p = pos[c];
@@ -130,11 +123,11 @@ __kernel void ngrid_gather(__global const float4 *pos, __global const float4 *ve
     int y0 = max(cy - yr, 0), y1 = min(cy + yr, (int)ly - 1);
     int z0 = max(cz - zr, 0), z1 = min(cz + zr, (int)lz - 1);
     /* Every path visits the same cells in the same order: the same bits. */
-    if (r >= ROW_PREFILTER_RADIUS) {
+    if (r >= NGRIDI_ROW_PREFILTER_RADIUS) {
         float guard = touch_guard(collide_dist, P);
-        __global const float *px = soa + NG_ROW_PAD + ROW_PX * stride;
-        __global const float *py = soa + NG_ROW_PAD + ROW_PY * stride;
-        __global const float *pz = soa + NG_ROW_PAD + ROW_PZ * stride;
+        __global const float *px = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PX * stride;
+        __global const float *py = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PY * stride;
+        __global const float *pz = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PZ * stride;
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++)
                 visit_row(pos, vel, px, py, pz, (uint)(y + (int)ly * z) * lx, x0, x1, c, p, v, id,
@@ -187,7 +180,7 @@ __kernel void ngrid_complete(__global const float4 *pos, __global const float4 *
                              __global const uint *cell_of, __global const uint *owners,
                              __global const uint *start, uint owner_count,
                              __global const uint *partners, uint lx, uint ly, int4 window,
-                             ngrid_physics P) {
+                             ngridi_physics P) {
     uint k = get_global_id(0);
     if (k >= owner_count) return;
     uint id = owners[k], c = cell_of[id];

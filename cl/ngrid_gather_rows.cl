@@ -88,7 +88,7 @@ inline int row_any(ROWI mask) {
 #ifdef NG_WINDOW_X
 #define ROW_RADIUS_CAP NG_WINDOW_X
 #else
-#define ROW_RADIUS_CAP NG_ROW_MAX_RADIUS
+#define ROW_RADIUS_CAP NGRIDI_ROW_MAX_RADIUS
 #endif
 
 /* The vector (x, y, z)[j .. j + lanes) - (ox, oy, oz): dims_mask(q - p) of
@@ -147,7 +147,7 @@ inline void coincident_directions(ROWU id_a, ROWU id_b, ROWF *dx, ROWF *dy, ROWF
  * uniform grid's lane collide (cl/hash.cl) share it. */
 inline ROWI lanes_push(ROWF rx, ROWF ry, ROWF rz, ROWF d2, ROWI near, ROWF ux, ROWF uy, ROWF uz,
                        ROWU id_a, ROWU id_b, float collide_dist, ROWF *sum_x, ROWF *sum_y,
-                       ROWF *sum_z, ROWF *depth, ngrid_physics P) {
+                       ROWF *sum_z, ROWF *depth, ngridi_physics P) {
     ROWF d = sqrt(d2);
     ROWI hit = near && d < collide_dist;
     ROWF inv_d = 1.0f / d;
@@ -208,7 +208,7 @@ inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touchi
 
 __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global float4 *impulse,
                                 __global uint *counts, uint lx, uint ly, uint lz, int4 window,
-                                ngrid_physics P) {
+                                ngridi_physics P) {
     uint chunks = (lx + NG_ROW_WIDTH - 1) / NG_ROW_WIDTH;
     uint item = get_global_id(0);
     if (item >= chunks * ly * lz) return;
@@ -217,13 +217,13 @@ __kernel void ngrid_gather_rows(__global const float *soa, uint stride, __global
     /* Signed: window offsets reach before the first cell (into the padding). */
     int first = (y + (int)ly * z) * (int)lx + x0;
 
-    __global const float *px = soa + NG_ROW_PAD + ROW_PX * stride;
-    __global const float *py = soa + NG_ROW_PAD + ROW_PY * stride;
-    __global const float *pz = soa + NG_ROW_PAD + ROW_PZ * stride;
-    __global const float *vx = soa + NG_ROW_PAD + ROW_VX * stride;
-    __global const float *vy = soa + NG_ROW_PAD + ROW_VY * stride;
-    __global const float *vz = soa + NG_ROW_PAD + ROW_VZ * stride;
-    __global const float *pid = soa + NG_ROW_PAD + ROW_ID * stride;
+    __global const float *px = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PX * stride;
+    __global const float *py = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PY * stride;
+    __global const float *pz = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_PZ * stride;
+    __global const float *vx = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_VX * stride;
+    __global const float *vy = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_VY * stride;
+    __global const float *vz = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_VZ * stride;
+    __global const float *pid = soa + NGRIDI_ROW_PAD + NGRIDI_SOA_ID * stride;
 
     const ROWI lane_x = ROW_LANES + x0;
     ROWU id = ROW_AS_UINT(ROW_LOAD(pid + first));

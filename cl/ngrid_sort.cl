@@ -3,7 +3,8 @@
  * order, so a fully sorted state takes rounds of x, y(, z) passes until none
  * changes anything (*changed stays 0); a step runs one round, as the paper.
  * Lines are addressed by (line, stride): cell k of line g is
- * base + k * stride with base = (g % stride) + (g / stride) * stride * line_len. */
+ * base + k * stride with base = (g % stride) + (g / stride) * stride * line_len.
+ * The flags are ngrid_shared.h's NGRIDI_SORT_FLAG_*. */
 
 inline uint line_base(uint line, uint line_len, uint stride) {
     return (line % stride) + (line / stride) * stride * line_len;
@@ -176,14 +177,14 @@ __kernel void ngrid_sort_step(__global float4 *pos, __global float4 *vel, uint a
 
 /* The incremental sort: `passes` odd-even transposition passes (even pairs,
  * then odd pairs) over each line, a work-item per line, swapping records in
- * place. flags[0] says whether the lattice may be out of order (a pass
+ * place. The DIRTY flag says whether the lattice may be out of order (a pass
  * swapped something, or a particle moved, since the last clean pass); when
- * it is not, the kernel does no work. flags[1] collects swaps. */
+ * it is not, the kernel does no work. SWAPPED collects swaps. */
 __kernel void ngrid_oddeven_lines(__global float4 *pos, __global float4 *vel, uint axis,
                                   uint line_len, uint stride, uint line_count, uint passes,
                                   __global uint *flags) {
     uint line = get_global_id(0);
-    if (line >= line_count || !flags[0]) return;
+    if (line >= line_count || !flags[NGRIDI_SORT_FLAG_DIRTY]) return;
     uint base = line_base(line, line_len, stride);
     int any = 0;
     for (uint pass = 0; pass < passes; pass++) {
@@ -202,16 +203,16 @@ __kernel void ngrid_oddeven_lines(__global float4 *pos, __global float4 *vel, ui
             }
         }
     }
-    if (any && !flags[1]) flags[1] = 1u;
+    if (any && !flags[NGRIDI_SORT_FLAG_SWAPPED]) flags[NGRIDI_SORT_FLAG_SWAPPED] = 1u;
 }
 
 /* Before a step's incremental passes: the lattice may be out of order if the
- * last passes swapped anything or a particle has moved since (flags[1],
- * flags[2], the latter set by the integration); flags[0] carries that to
- * the passes, and the others restart. */
+ * last passes swapped anything or a particle has moved since (SWAPPED,
+ * MOVED, the latter set by the integration); DIRTY carries that to the
+ * passes, and the others restart. */
 __kernel void ngrid_sort_flags_begin(__global uint *flags) {
     if (get_global_id(0) != 0) return;
-    flags[0] = flags[1] | flags[2];
-    flags[1] = 0u;
-    flags[2] = 0u;
+    flags[NGRIDI_SORT_FLAG_DIRTY] = flags[NGRIDI_SORT_FLAG_SWAPPED] | flags[NGRIDI_SORT_FLAG_MOVED];
+    flags[NGRIDI_SORT_FLAG_SWAPPED] = 0u;
+    flags[NGRIDI_SORT_FLAG_MOVED] = 0u;
 }

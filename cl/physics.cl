@@ -1,6 +1,6 @@
 /* Shared by every kernel file: the particle record, the contact model (both
  * shapes), the collider, the integrators and the walls. Prepended to the
- * other sources.
+ * other sources, after ngrid_shared.h (ngridi_physics).
  *
  * Build options: NG_DIMS (2 or 3) always. With NG_SPECIALIZED, every feature
  * is a compile-time constant NG_FEAT_* (and NG_INTEGRATOR, NG_SHAPE), so a
@@ -14,32 +14,6 @@
 #ifndef NG_DIMS
 #error "NG_DIMS must be defined (2 or 3)"
 #endif
-
-/* Mirrors ngridi_physics in src/internal.h: only 4-byte members. */
-typedef struct ngrid_physics {
-    float time_step;
-    float radius;
-    float spring;
-    float damping;
-    float shear;
-    float attraction;
-    float boundary_damping;
-    float global_damping;
-    float gravity[4];
-    float collider[4]; /* x, y, z, radius */
-    float box_min;
-    float box_max;
-    float max_speed;
-    float kick; /* velocity update scale: 0.5 on VERLET's first step, else 1 */
-    uint particle_count;
-    uint walls;        /* 0: open box */
-    uint integrator;   /* NGRID_INTEGRATOR_* */
-    uint shape;        /* NGRID_SHAPE_* */
-    uint track_motion; /* integrate flags any particle that moved */
-} ngrid_physics;
-
-#define INTEGRATOR_EULER 1
-#define SHAPE_BOX 2
 
 #ifdef NG_SPECIALIZED
 #define FEATURE(name, runtime) (NG_FEAT_##name)
@@ -109,8 +83,8 @@ inline int boxes_within(float4 rel_pos, float reach) {
 
 /* Whether a pair lies within `reach` of touching: the spheres' distance, or
  * the boxes' gap on every axis (the recall check's near pairs). */
-inline int within_reach(float4 rel_pos, float reach, ngrid_physics P) {
-    if (SHAPE(P) == SHAPE_BOX) return boxes_within(rel_pos, reach);
+inline int within_reach(float4 rel_pos, float reach, ngridi_physics P) {
+    if (SHAPE(P) == NGRIDI_SHAPE_BOX) return boxes_within(rel_pos, reach);
     return dot_dims(rel_pos, rel_pos) < reach * reach;
 }
 
@@ -119,8 +93,8 @@ inline int within_reach(float4 rel_pos, float reach, ngrid_physics P) {
  * of half-size R: touching when they overlap on every axis, normal along
  * the axis of least overlap; *dist is then the separation on that axis. */
 inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_b, float4 *n,
-                         float *dist, ngrid_physics P) {
-    if (SHAPE(P) == SHAPE_BOX) {
+                         float *dist, ngridi_physics P) {
+    if (SHAPE(P) == NGRIDI_SHAPE_BOX) {
         if (!boxes_within(rel_pos, collide_dist)) return 0;
         float4 gap = fabs(rel_pos);
         /* Least overlap = largest separation on one axis (ties: lowest axis). */
@@ -155,7 +129,7 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
  * the velocity as is (an impulse); the physical integrators treat it as an
  * acceleration and scale it by the time step. */
 inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, float collide_dist,
-                        ngrid_physics P) {
+                        ngridi_physics P) {
     float4 f = -P.spring * (collide_dist - dist) * n;
     if (HAS_DAMPING(P)) f += P.damping * rel_vel;
     if (HAS_SHEAR(P)) f += P.shear * (rel_vel - dot_dims(rel_vel, n) * n);
@@ -174,7 +148,7 @@ inline float4 pair_push(float4 n, float dist, float4 rel_pos, float4 rel_vel, fl
  * so m > s/2 suffices, with a 5% margin. The rest state (forces + gravity =
  * 0) does not move; where s < 1.9, and so as dt shrinks, the step is the
  * plain explicit one. */
-inline float contact_inertia(float contacts, ngrid_physics P) {
+inline float contact_inertia(float contacts, ngridi_physics P) {
     float dt = P.time_step;
     float s =
         contacts * ((P.spring + fabs(P.attraction)) * dt * dt + 2.0f * (P.damping + P.shear) * dt);
@@ -187,7 +161,7 @@ inline float contact_inertia(float contacts, ngrid_physics P) {
  * computed. Sets *moved when the particle changed position and motion is
  * tracked. */
 inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, float4 push, uint id,
-                               ngrid_physics P, __global uint *moved) {
+                               ngridi_physics P, __global uint *moved) {
     float4 p = *pos, v = dims_mask(vel_before);
     float contacts = push.w;
     if (HAS_COLLIDER(P)) {
@@ -202,7 +176,7 @@ inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, floa
     /* EULER: pushes are impulses (the sample, as is); otherwise
      * accelerations, guarded in stiff piles. */
     float scale = P.kick, kick = P.time_step * P.kick;
-    if (INTEGRATOR(P) != INTEGRATOR_EULER) {
+    if (INTEGRATOR(P) != NGRIDI_INTEGRATOR_EULER) {
         kick /= contact_inertia(contacts, P);
         scale = kick;
     }
@@ -313,14 +287,14 @@ __kernel void ngrid_extract(__global const float4 *pos, __global const float4 *v
 /* Integration over the records: pushes from the gather, velocity from before it. */
 __kernel void ngrid_integrate(__global float4 *pos, __global float4 *vel,
                               __global const float4 *push, __global uint *sort_flags, uint cells,
-                              ngrid_physics P) {
+                              ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 p = pos[c];
     uint id = record_id(p);
     if (id >= P.particle_count) return;
     float4 v;
-    integrate_particle(&p, &v, vel[c], push[c], id, P, sort_flags + 2);
+    integrate_particle(&p, &v, vel[c], push[c], id, P, sort_flags + NGRIDI_SORT_FLAG_MOVED);
     pos[c] = p;
     vel[c] = v;
 }

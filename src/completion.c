@@ -123,8 +123,9 @@ static int compare_triples(const void *a, const void *b) {
 }
 
 int ngridi_offset_in_window(uint32_t packed, const int window[3]) {
-    return (int)(packed & 0xFFu) <= window[0] && (int)(packed >> 8 & 0xFFu) <= window[1] &&
-           (int)(packed >> 16 & 0xFFu) <= window[2];
+    return (int)NGRIDI_OFFSET_OF(packed, 0) <= window[0] &&
+           (int)NGRIDI_OFFSET_OF(packed, 1) <= window[1] &&
+           (int)NGRIDI_OFFSET_OF(packed, 2) <= window[2];
 }
 
 int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,

@@ -5,8 +5,6 @@
 
 #include "internal.h"
 
-#define RADIX_BITS 8
-#define RADIX_BINS (1u << RADIX_BITS)
 /* Most cells the grid may have, whatever the radius: past it cells grow. */
 #define MAX_GRID_CELLS (1u << 22)
 #define SCAN_GROUP 256
@@ -75,8 +73,8 @@ int ngridi_hash_reserve(ngrid_sim *sim) {
         status =
             ngridi_buffer_reserve(ctx, &h->overlap, (size_t)sim->cell_capacity * sizeof(cl_float));
     if (status == NGRID_OK)
-        status =
-            ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
+        status = ngridi_buffer_reserve(ctx, &h->hist,
+                                       (size_t)NGRIDI_RADIX_BINS * h->chunks * sizeof(cl_uint));
     size_t ranges = ((size_t)grid.cell_count + 1) * sizeof(cl_uint);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_first, ranges);
     if (status == NGRID_OK) h->cell_capacity = grid.cell_count;
@@ -88,7 +86,7 @@ static int radix_pass(ngrid_sim *sim, int in, uint32_t shift, int phase) {
     const ngridi_kernels *k = sim->kernels;
     ngridi_hash_buffers *h = &sim->hash;
     cl_uint records = sim->cells, chunks = h->chunks, chunk_len = (records + chunks - 1) / chunks;
-    cl_uint sh = shift, hist_len = RADIX_BINS * chunks;
+    cl_uint sh = shift, hist_len = NGRIDI_RADIX_BINS * chunks;
     cl_int err = CL_SUCCESS;
     err |= clSetKernelArg(k->radix_count, 0, sizeof(cl_mem), &h->keys[in]);
     err |= clSetKernelArg(k->radix_count, 1, sizeof(cl_mem), &h->hist);
@@ -138,7 +136,7 @@ int ngridi_hash_organize(ngrid_sim *sim, int phase) {
     while (bits < 32 && (1ull << bits) <= cells)
         bits++;
     int in = 0;
-    for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += RADIX_BITS) {
+    for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += NGRIDI_RADIX_BITS) {
         status = radix_pass(sim, in, shift, phase);
         in = 1 - in;
     }

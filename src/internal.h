@@ -8,34 +8,15 @@
 
 #include "ngrid/ngrid.h"
 
+/* ngridi_physics, ngridi_grid and the constants the kernels also read. */
+#include "../cl/ngrid_shared.h"
+NGRIDI_STATIC_CHECK(integrator_euler, NGRIDI_INTEGRATOR_EULER == NGRID_INTEGRATOR_EULER);
+NGRIDI_STATIC_CHECK(shape_box, NGRIDI_SHAPE_BOX == NGRID_SHAPE_BOX);
+
 #define NGRIDI_ERRMSG_CAP 16384
 #define NGRIDI_PROGRAM_CACHE_CAP 64
 #define NGRIDI_OPTIONS_CAP 512
 #define NGRIDI_PHASES 4 /* NGRID_PHASE_ORGANIZE..TOTAL */
-
-/* Physics parameters as every kernel receives them (mirrors cl/physics.cl).
- * Only 4-byte members, so host and device layouts agree. */
-typedef struct ngridi_physics {
-    float time_step;
-    float radius;
-    float spring;
-    float damping;
-    float shear;
-    float attraction;
-    float boundary_damping;
-    float global_damping;
-    float gravity[4];  /* x, y, z, unused */
-    float collider[4]; /* x, y, z, radius */
-    float box_min;
-    float box_max;
-    float max_speed;
-    float kick; /* velocity update scale: 0.5 on VERLET's first step, else 1 */
-    uint32_t particle_count;
-    uint32_t walls;
-    uint32_t integrator;
-    uint32_t shape;
-    uint32_t track_motion;
-} ngridi_physics;
 
 /* The kernels of one program variant; created once with the program. */
 typedef struct ngridi_kernels {
@@ -74,14 +55,6 @@ typedef struct ngridi_kernels {
 /* How many cl_kernel members come before lane_width (program.c checks its
  * table against it at compile time). */
 #define NGRIDI_KERNEL_COUNT 28
-
-/* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
-typedef struct ngridi_grid {
-    float origin;
-    float inv_cell;
-    uint32_t size[4];
-    uint32_t cell_count;
-} ngridi_grid;
 
 /* Buffers of the uniform grid, allocated when first needed. */
 typedef struct ngridi_hash_buffers {
@@ -129,16 +102,10 @@ enum { NGRIDI_IPARAMS = 12 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 19 };
 
-#define NGRIDI_MAX_RADIUS 8
 /* Windows up to this radius are compiled for their radius (unrolled, as
  * ROW_UNROLL in cl/ngrid_gather_rows.cl); larger ones share one build. */
 #define NGRIDI_UNROLLED_MAX_RADIUS 3
 #define NGRIDI_MAX_RADIUS_SLOTS (NGRIDI_MAX_RADIUS + 1)
-/* The recall check's lattice-offset bins per axis, 0..NGRIDI_MAX_RADIUS + 1,
- * the last holding the farther ones (NG_CHECK_BINS in cl/hash.cl); its
- * histogram has one bin per (x, y, z) offset: x + BINS (y + BINS z). */
-#define NGRIDI_CHECK_BINS (NGRIDI_MAX_RADIUS + 2)
-#define NGRIDI_CHECK_HISTOGRAM (NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS)
 
 /* The recall of every window (radius x, y, z per axis, each
  * 0..NGRIDI_MAX_RADIUS) on one lattice, from a check's histogram (window.c). */
@@ -476,16 +443,6 @@ enum {
     NGRIDI_SORT_PATH_GROUP = 2,  /* a work-group per line */
     NGRIDI_SORT_PATH_GLOBAL = 3  /* every stage in global memory */
 };
-
-/* The structure-of-arrays copy of the lattice (cl/ngrid_gather.cl): x, y,
- * z, vx, vy, vz and the id's bits, each array padded with +inf by
- * NGRIDI_ROW_PAD cells on both sides (passed to the kernels as NG_ROW_PAD). */
-#define NGRIDI_SOA_ARRAYS 7
-#define NGRIDI_ROW_PAD 32
-/* The largest radius the row gather's padding allows: its loads reach
- * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 16
- * (passed to the kernels as NG_ROW_MAX_RADIUS). */
-#define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 16 + 1)
 
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
  * ngrid_hash_collide_lanes). PoCL keeps each work-item's private temporaries

@@ -9,10 +9,6 @@
 
 #define REDUCE_GROUP 256
 
-/* The kernel-side selectors of ngrid_metric_values (cl/metrics.cl). */
-enum { VALUE_KINETIC = 0, VALUE_TOTAL = 1, VALUE_ESCAPED = 2, VALUE_NONFINITE = 3 };
-enum { REDUCE_SUM = 0, REDUCE_MAX = 1 };
-
 static size_t reduce_groups(size_t count) { return (count + REDUCE_GROUP - 1) / REDUCE_GROUP; }
 
 static int probe_reserve(ngrid_sim *sim) {
@@ -77,7 +73,7 @@ static int reduce(ngrid_sim *sim, cl_mem values, uint32_t count, uint32_t stride
             double acc = 0.0;
             for (size_t g = 0; g < groups; g++) {
                 double v = partials[g * stride + j];
-                acc = op == REDUCE_SUM ? acc + v : (g == 0 || v > acc ? v : acc);
+                acc = op == NGRIDI_REDUCE_SUM ? acc + v : (g == 0 || v > acc ? v : acc);
             }
             out[j] = acc;
         }
@@ -117,7 +113,7 @@ static int probe_search(ngrid_sim *sim, int method, double *contacts, cl_mem by_
         err |= clSetKernelArg(k, 2, sizeof n, &n);
         status = err == CL_SUCCESS ? ngridi_enqueue(sim, k, n, 0, 0)
                                    : ngridi_fail_cl(ctx, err, "clSetKernelArg(counts_values)");
-        if (status == NGRID_OK) status = reduce(sim, b->values, n, 1, REDUCE_SUM, contacts);
+        if (status == NGRID_OK) status = reduce(sim, b->values, n, 1, NGRIDI_REDUCE_SUM, contacts);
     }
     if (status == NGRID_OK && by_id) {
         cl_kernel k = sim->kernels->scatter_by_id;
@@ -156,7 +152,7 @@ static int state_sum(ngrid_sim *sim, int which, double *value) {
     err |= clSetKernelArg(k, 5, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
     int status = ngridi_enqueue(sim, k, records, 0, 0);
-    return status == NGRID_OK ? reduce(sim, sim->probe.values, records, 1, REDUCE_SUM, value)
+    return status == NGRID_OK ? reduce(sim, sim->probe.values, records, 1, NGRIDI_REDUCE_SUM, value)
                               : status;
 }
 
@@ -186,7 +182,7 @@ static int force_error(ngrid_sim *sim, int method, double *value) {
     NGRIDI_CL(sim->ctx, err);
     status = ngridi_enqueue(sim, k, n, 0, 0);
     double sums[2] = {0.0, 0.0};
-    if (status == NGRID_OK) status = reduce(sim, b->values, n, 2, REDUCE_SUM, sums);
+    if (status == NGRID_OK) status = reduce(sim, b->values, n, 2, NGRIDI_REDUCE_SUM, sums);
     if (status != NGRID_OK) return status;
     NGRIDI_FAIL_IF(sim->ctx, sums[1] == 0.0, NGRID_ERR_INVALID_ARG,
                    "measure: the exact contact force is zero, so the force error is undefined");
@@ -198,7 +194,7 @@ static int max_penetration(ngrid_sim *sim, double *value) {
     int status = probe_search(sim, NGRID_METHOD_UNIFORM_GRID, NULL, NULL);
     double deepest = 0.0;
     if (status == NGRID_OK)
-        status = reduce(sim, sim->hash.overlap, sim->cells, 1, REDUCE_MAX, &deepest);
+        status = reduce(sim, sim->hash.overlap, sim->cells, 1, NGRIDI_REDUCE_MAX, &deepest);
     if (status != NGRID_OK) return status;
     *value = deepest / sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
     return NGRID_OK;
@@ -233,10 +229,10 @@ int ngrid_sim_measure(ngrid_sim *sim, int metric, double *value) {
     switch (metric) {
     case NGRID_METRIC_CONTACT_RECALL: return contact_recall(sim, method, value);
     case NGRID_METRIC_FORCE_ERROR: return force_error(sim, method, value);
-    case NGRID_METRIC_KINETIC_ENERGY: return state_sum(sim, VALUE_KINETIC, value);
-    case NGRID_METRIC_TOTAL_ENERGY: return state_sum(sim, VALUE_TOTAL, value);
+    case NGRID_METRIC_KINETIC_ENERGY: return state_sum(sim, NGRIDI_VALUE_KINETIC, value);
+    case NGRID_METRIC_TOTAL_ENERGY: return state_sum(sim, NGRIDI_VALUE_TOTAL, value);
     case NGRID_METRIC_MAX_PENETRATION: return max_penetration(sim, value);
-    case NGRID_METRIC_ESCAPED: return state_sum(sim, VALUE_ESCAPED, value);
-    default: return state_sum(sim, VALUE_NONFINITE, value);
+    case NGRID_METRIC_ESCAPED: return state_sum(sim, NGRIDI_VALUE_ESCAPED, value);
+    default: return state_sum(sim, NGRIDI_VALUE_NONFINITE, value);
     }
 }

@@ -69,11 +69,8 @@ uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
 
 void ngridi_ng_build_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
                              char *buf, size_t cap) {
-    snprintf(buf, cap,
-             "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d "
-             "-DNG_CHECK_BINS=%d",
-             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS,
-             NGRIDI_CHECK_BINS);
+    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u", sim->dims,
+             ngridi_lane_width(sim->ctx, iparam));
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
@@ -305,9 +302,6 @@ int ngridi_ng_sort_until_sorted(ngrid_sim *sim) {
     return NGRID_OK;
 }
 
-/* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
-#define GATHER_ROW_PREFILTER_RADIUS 3
-
 /* The row gather also needs padding for the window along its rows (x):
  * radii up to its cap. */
 static int use_row_gather(const ngrid_sim *sim) {
@@ -345,7 +339,7 @@ int ngridi_ng_gather(ngrid_sim *sim) {
     err |= clSetKernelArg(g, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
     /* The per-cell kernel reads the copy only in its row prefilter (x radius >= 3). */
-    int status = rows || window.s[0] >= GATHER_ROW_PREFILTER_RADIUS
+    int status = rows || window.s[0] >= NGRIDI_ROW_PREFILTER_RADIUS
                      ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
                      : NGRID_OK;
     cl_uint width = k->lane_width;
