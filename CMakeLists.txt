@@ -60,9 +60,10 @@ find_package(OpenCL REQUIRED)
 find_library(MATH_LIBRARY m)
 
 # Embed every cl/*.cl as a byte array in the build tree (never committed).
-set(NGRID_CL_SOURCES cl/ngrid_shared.h cl/physics.cl cl/ngrid_sort.cl cl/ngrid_gather.cl
-    cl/ngrid_gather_rows.cl
-    cl/hash.cl cl/metrics.cl)
+# Concatenated in this order, each after the files it names as its needs.
+set(NGRID_CL_SOURCES cl/ngrid_shared.h cl/physics.cl cl/lanes.cl cl/window.cl cl/step.cl
+    cl/ngrid_sort.cl cl/ngrid_gather.cl cl/ngrid_gather_rows.cl cl/hash.cl cl/brute.cl
+    cl/metrics.cl)
 set(NGRID_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.c)
 set(NGRID_CL_ABS "")
 foreach(f ${NGRID_CL_SOURCES})

@@ -1,7 +1,8 @@
 /* The uniform grid (the NVIDIA particles sample's spatial hash, exact): a
  * cell of at least 2R per particle, a stable LSD radix sort of (cell, record)
  * in chunks, cell ranges, and the 27-cell (9 in 2D) collide, a row of three
- * cells at a time (on CPUs a vector lane per record, ngrid_hash_collide_lanes). */
+ * cells at a time (on CPUs a vector lane per record, ngrid_hash_collide_lanes).
+ * Needs ngrid_shared.h (ngridi_grid), physics.cl, lanes.cl and window.cl. */
 
 /* The cell of a position, clamped to the grid: outside the box means the
  * border cell, never a wrap-around. */
@@ -272,22 +273,6 @@ __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *
         if (hist[b]) atomic_add(&bins[b], hist[b]);
 }
 
-/* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
-#if NG_ROW_WIDTH == 16 /* the neighborhood grid's (the UG runs at most 8) */
-#define LANES_OF(a, c)                                                                             \
-    (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c, a[8].c, a[9].c,         \
-           a[10].c, a[11].c, a[12].c, a[13].c, a[14].c, a[15].c)
-#define LANES_U(a)                                                                                 \
-    (ROWU)(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], a[8], a[9], a[10], a[11], a[12], a[13], \
-           a[14], a[15])
-#elif NG_ROW_WIDTH == 8
-#define LANES_OF(a, c) (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c)
-#define LANES_U(a) (ROWU)(a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7])
-#else
-#define LANES_OF(a, c) (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c)
-#define LANES_U(a) (ROWU)(a[0], a[1], a[2], a[3])
-#endif
-
 /* ngrid_hash_collide for CPUs, where its loop stays scalar and its distance
  * test is a branch per candidate: a work-item takes NG_ROW_WIDTH consecutive
  * sorted records, one per vector lane, and walks their rows of cells
@@ -393,46 +378,4 @@ __kernel void ngrid_hash_collide_lanes(__global const float4 *pos, __global cons
     ROW_STORE(deepest, 0, lanes_deepest);
     for (uint l = 0; l < lanes; l++)
         overlap[base + l] = lanes_deepest[l];
-}
-
-/* All pairs, tiled through local memory: the O(n^2) reference. */
-__kernel void ngrid_brute_collide(__global const float4 *pos, __global const float4 *vel,
-                                  __global float4 *impulse, __global uint *counts,
-                                  __global float *overlap, uint records, ngridi_physics P,
-                                  __local float4 *tile) {
-    uint i = get_global_id(0), lid = get_local_id(0), lsz = get_local_size(0);
-    /* The last group may reach past the records (a lattice of any shape):
-     * those work-items only help load tiles, as sentinels. */
-    int inside = i < records;
-    float4 p = inside ? pos[i] : (float4)(INFINITY, INFINITY, INFINITY, as_float(0xFFFFFFFFu));
-    uint id = record_id(p);
-    int active = inside && id < P.particle_count;
-    float4 v = inside ? vel[i] : (float4)(0.0f);
-    float collide_dist = 2.0f * P.radius;
-    float4 sum = (float4)(0.0f);
-    uint touching = 0;
-    float deepest = 0.0f;
-    for (uint base = 0; base < records; base += lsz) {
-        tile[lid] = base + lid < records
-                        ? pos[base + lid]
-                        : (float4)(INFINITY, INFINITY, INFINITY, as_float(0xFFFFFFFFu));
-        barrier(CLK_LOCAL_MEM_FENCE);
-        for (uint t = 0; t < lsz && base + t < records; t++) {
-            float4 q = tile[t];
-            float4 rel_pos = dims_mask(q - p), n;
-            float dist;
-            if (active && base + t != i &&
-                shape_contact(rel_pos, collide_dist, id, record_id(q), &n, &dist, P)) {
-                sum += pair_push(n, dist, rel_pos, dims_mask(vel[base + t] - v), collide_dist, P);
-                touching++;
-                deepest = max(deepest, collide_dist - dist);
-            }
-        }
-        barrier(CLK_LOCAL_MEM_FENCE);
-    }
-    if (!inside) return;
-    sum.w = (float)touching;
-    impulse[i] = active ? sum : (float4)(0.0f);
-    overlap[i] = deepest;
-    if (active) counts[id] = touching;
 }

@@ -1,6 +1,6 @@
 /* Metric reductions: per-particle values, then partial sums or maxima per
- * work-group that the host finishes in double precision. Uses
- * ngrid_shared.h's NGRIDI_VALUE_* and NGRIDI_REDUCE_*. */
+ * work-group that the host finishes in double precision. Needs
+ * ngrid_shared.h (NGRIDI_VALUE_*, NGRIDI_REDUCE_*) and physics.cl. */
 
 /* One value per record for an energy or a count; sentinels give 0. */
 __kernel void ngrid_metric_values(__global const float4 *pos, __global const float4 *vel,

@@ -3,7 +3,8 @@
  * (2rx+1)(2ry+1)(2rz+1) - 1 cells of the box), clipped at the lattice
  * border, and sums the contact impulses of those it touches. The window is
  * symmetric, so if i sees j then j sees i and impulses stay pairwise equal
- * and opposite. */
+ * and opposite. Needs ngrid_shared.h, physics.cl and window.cl; the row
+ * gather (ngrid_gather_rows.cl) follows it, with lanes.cl before. */
 
 /* The window's radius per axis, from the int4 argument `window` (z is 0 in
  * 2D); specialized builds of small windows fix it at compile time
@@ -17,13 +18,6 @@
 #define WINDOW_Y window.y
 #define WINDOW_Z window.z
 #endif
-
-/* Whether a lattice offset (|dx|, |dy|, |dz| in cells) lies in the window:
- * the pairs the gather finds itself, which the completion and the recall
- * check's lists leave to it. */
-inline int in_window(int dx, int dy, int dz, int4 window) {
-    return dx <= window.x && dy <= window.y && dz <= window.z;
-}
 
 /* The contact terms of the particle in cell c (record p, velocity v) from
  * the record in cell j, if they touch. Sentinels sit at +inf and never do. */
@@ -58,13 +52,6 @@ __kernel void ngrid_pack(__global const float4 *pos, __global const float4 *vel,
     at[NGRIDI_SOA_VZ * stride] = v.z;
 #endif
     at[NGRIDI_SOA_ID * stride] = p.w;
-}
-
-/* Bound on the squared distance of any touching pair (the box's corner for
- * boxes), a hair over, so the exact test alone decides. */
-inline float touch_guard(float collide_dist, ngridi_physics P) {
-    float corner = SHAPE(P) == NGRIDI_SHAPE_BOX ? (float)NG_DIMS : 1.0f;
-    return collide_dist * collide_dist * corner * 1.0001f;
 }
 
 /* Cells row + x .. row + x_end of one lattice row, eight at a time: a

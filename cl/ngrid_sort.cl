@@ -4,7 +4,7 @@
  * changes anything (*changed stays 0); a step runs one round, as the paper.
  * Lines are addressed by (line, stride): cell k of line g is
  * base + k * stride with base = (g % stride) + (g / stride) * stride * line_len.
- * The flags are ngrid_shared.h's NGRIDI_SORT_FLAG_*. */
+ * Needs ngrid_shared.h (NGRIDI_SORT_FLAG_*) and physics.cl (record_id). */
 
 inline uint line_base(uint line, uint line_len, uint stride) {
     return (line % stride) + (line / stride) * stride * line_len;

@@ -1,6 +1,7 @@
 /* Shared by every kernel file: the particle record, the contact model (both
- * shapes), the collider, the integrators and the walls. Prepended to the
- * other sources, after ngrid_shared.h (ngridi_physics).
+ * shapes), the collider, the integrators and the walls. Needs ngrid_shared.h
+ * (ngridi_physics); every program lists it first after that header
+ * (src/program.c). No kernels: those of the step are in step.cl.
  *
  * Build options: NG_DIMS (2 or 3) always. With NG_SPECIALIZED, every feature
  * is a compile-time constant NG_FEAT_* (and NG_INTEGRATOR, NG_SHAPE), so a
@@ -124,6 +125,13 @@ inline int shape_contact(float4 rel_pos, float collide_dist, uint id_a, uint id_
     return 1;
 }
 
+/* Bound on the squared distance of any touching pair (the box's corner for
+ * boxes), a hair over, so the exact test alone decides. */
+inline float touch_guard(float collide_dist, ngridi_physics P) {
+    float corner = SHAPE(P) == NGRIDI_SHAPE_BOX ? (float)NG_DIMS : 1.0f;
+    return collide_dist * collide_dist * corner * 1.0001f;
+}
+
 /* The NVIDIA sample's collideSpheres terms for a touching pair: spring,
  * damping, shear, attraction (rel_vel = vB - vA). EULER adds the result to
  * the velocity as is (an impulse); the physical integrators treat it as an
@@ -233,68 +241,4 @@ inline void integrate_particle(float4 *pos, float4 *vel, float4 vel_before, floa
     v.w = 0.0f;
     *pos = p;
     *vel = v;
-}
-
-/* Staging (id order, dims floats per particle) -> lattice records. Cell c
- * receives particle c; cells past the count become sentinels. */
-__kernel void ngrid_place(__global const float *staged_pos, __global const float *staged_vel,
-                          __global float4 *pos, __global float4 *vel, uint cells,
-                          uint particle_count, uint has_vel) {
-    uint c = get_global_id(0);
-    if (c >= cells) return;
-    if (c >= particle_count) {
-        pos[c] = (float4)(INFINITY, INFINITY, INFINITY, as_float(c));
-        vel[c] = (float4)(0.0f);
-        return;
-    }
-    float4 p = (float4)(0.0f), v = (float4)(0.0f);
-    p.x = staged_pos[c * NG_DIMS];
-    p.y = staged_pos[c * NG_DIMS + 1];
-#if NG_DIMS == 3
-    p.z = staged_pos[c * NG_DIMS + 2];
-#endif
-    if (has_vel) {
-        v.x = staged_vel[c * NG_DIMS];
-        v.y = staged_vel[c * NG_DIMS + 1];
-#if NG_DIMS == 3
-        v.z = staged_vel[c * NG_DIMS + 2];
-#endif
-    }
-    p.w = as_float(c);
-    pos[c] = p;
-    vel[c] = v;
-}
-
-/* Lattice records -> staging in id order. */
-__kernel void ngrid_extract(__global const float4 *pos, __global const float4 *vel,
-                            __global float *staged_pos, __global float *staged_vel, uint cells,
-                            uint particle_count) {
-    uint c = get_global_id(0);
-    if (c >= cells) return;
-    float4 p = pos[c], v = vel[c];
-    uint id = record_id(p);
-    if (id >= particle_count) return;
-    staged_pos[id * NG_DIMS] = p.x;
-    staged_pos[id * NG_DIMS + 1] = p.y;
-    staged_vel[id * NG_DIMS] = v.x;
-    staged_vel[id * NG_DIMS + 1] = v.y;
-#if NG_DIMS == 3
-    staged_pos[id * NG_DIMS + 2] = p.z;
-    staged_vel[id * NG_DIMS + 2] = v.z;
-#endif
-}
-
-/* Integration over the records: pushes from the gather, velocity from before it. */
-__kernel void ngrid_integrate(__global float4 *pos, __global float4 *vel,
-                              __global const float4 *push, __global uint *sort_flags, uint cells,
-                              ngridi_physics P) {
-    uint c = get_global_id(0);
-    if (c >= cells) return;
-    float4 p = pos[c];
-    uint id = record_id(p);
-    if (id >= P.particle_count) return;
-    float4 v;
-    integrate_particle(&p, &v, vel[c], push[c], id, P, sort_flags + NGRIDI_SORT_FLAG_MOVED);
-    pos[c] = p;
-    vel[c] = v;
 }

@@ -260,8 +260,9 @@ static void write_whole(const char *path, const char *text, size_t len, const ch
 }
 
 static const char *const kernel_files[] = {
-    "ngrid_shared.h",       "physics.cl", "ngrid_sort.cl", "ngrid_gather.cl",
-    "ngrid_gather_rows.cl", "hash.cl",    "metrics.cl"};
+    "ngrid_shared.h", "physics.cl",    "lanes.cl",        "window.cl",
+    "step.cl",        "ngrid_sort.cl", "ngrid_gather.cl", "ngrid_gather_rows.cl",
+    "hash.cl",        "brute.cl",      "metrics.cl"};
 #define KERNEL_FILES (sizeof kernel_files / sizeof kernel_files[0])
 #define BROKEN_LINE "\n__kernel void ngrid_broken_on_purpose(void) { this is not OpenCL C }\n"
 
