@@ -59,16 +59,14 @@ endif()
 find_package(OpenCL REQUIRED)
 find_library(MATH_LIBRARY m)
 
-# Embed every cl/*.cl as a byte array in the build tree (never committed).
-# Concatenated in this order, each after the files it names as its needs.
-set(NGRID_CL_SOURCES cl/ngrid_shared.h cl/physics.cl cl/lanes.cl cl/window.cl cl/step.cl
-    cl/ngrid_sort.cl cl/ngrid_gather.cl cl/ngrid_gather_rows.cl cl/hash.cl cl/brute.cl
-    cl/metrics.cl)
+# Embed every kernel source, cl/*.cl and cl/ngrid_shared.h, as a byte array in
+# the build tree (never committed), under its file name: src/program.c names
+# the pieces of each program and their order, so nothing here is ordered.
+# cl/ngrid_shared.h is also a C header (src/internal.h includes it).
+file(GLOB NGRID_CL_ABS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cl/*.cl)
+list(SORT NGRID_CL_ABS)
+list(INSERT NGRID_CL_ABS 0 ${CMAKE_CURRENT_SOURCE_DIR}/cl/ngrid_shared.h)
 set(NGRID_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.c)
-set(NGRID_CL_ABS "")
-foreach(f ${NGRID_CL_SOURCES})
-  list(APPEND NGRID_CL_ABS ${CMAKE_CURRENT_SOURCE_DIR}/${f})
-endforeach()
 string(REPLACE ";" "," NGRID_CL_ARG "${NGRID_CL_ABS}")
 add_custom_command(
   OUTPUT ${NGRID_EMBEDDED_C}

@@ -14,11 +14,15 @@ NGRIDI_STATIC_CHECK(integrator_euler, NGRIDI_INTEGRATOR_EULER == NGRID_INTEGRATO
 NGRIDI_STATIC_CHECK(shape_box, NGRIDI_SHAPE_BOX == NGRID_SHAPE_BOX);
 
 #define NGRIDI_ERRMSG_CAP 16384
-#define NGRIDI_PROGRAM_CACHE_CAP 64
+/* Variants (sets of kernels) a context keeps, and programs: a variant takes
+ * one program of each of program.c's NGRIDI_PROGRAM_GROUPS groups. */
+#define NGRIDI_VARIANT_CACHE_CAP 64
+#define NGRIDI_PROGRAM_GROUPS 6
+#define NGRIDI_PROGRAM_CACHE_CAP (NGRIDI_PROGRAM_GROUPS * NGRIDI_VARIANT_CACHE_CAP)
 #define NGRIDI_OPTIONS_CAP 512
 #define NGRIDI_PHASES 4 /* NGRID_PHASE_ORGANIZE..TOTAL */
 
-/* The kernels of one program variant; created once with the program. */
+/* The kernels of one variant, from one program of each group (program.c). */
 typedef struct ngridi_kernels {
     cl_kernel place;             /* id-order staging -> lattice records */
     cl_kernel extract;           /* lattice records -> id-order staging */
@@ -73,11 +77,20 @@ typedef struct ngridi_probe_buffers {
     cl_mem values, partials;
 } ngridi_probe_buffers;
 
+/* A program of one group (program.c), built with its share of a variant's
+ * options; kernels holds its group's kernels, the other members NULL. */
 typedef struct ngridi_program {
+    int group;
     char options[NGRIDI_OPTIONS_CAP];
     cl_program program;
     ngridi_kernels kernels;
 } ngridi_program;
+
+/* A variant: the kernels for one set of build options and lane width. */
+typedef struct ngridi_variant {
+    char options[NGRIDI_OPTIONS_CAP];
+    ngridi_kernels kernels;
+} ngridi_variant;
 
 struct ngrid_context {
     cl_device_id device;
@@ -94,7 +107,9 @@ struct ngrid_context {
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
-    int program_count;
+    int program_count; /* each holds a reference to cl */
+    ngridi_variant variants[NGRIDI_VARIANT_CACHE_CAP];
+    int variant_count;
 };
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
@@ -237,11 +252,23 @@ int ngridi_param_kind(int param);
 
 /* ---- programs (program.c) ---- */
 
-/* The program variant for these build options, built on first use. */
-/* The variant built with `options`, whose lane kernels run lane_width lanes. */
+/* The variant built with `options`, whose lane kernels run lane_width lanes:
+ * every group's program for its share of the options, each built on first
+ * use. BUILD with the build log in errmsg. */
 int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_width,
                        const ngridi_kernels **out);
 void ngridi_program_cache_release(ngrid_context *ctx);
+/* The file name of the index-th kernel source (cl/), NULL past the last:
+ * what NGRID_KERNEL_DIR must hold. */
+const char *ngridi_kernel_source_name(size_t index);
+/* The kernel sources as the build embedded them (embedded_kernels.c). */
+struct ngridi_embedded_source {
+    const char *name;
+    const char *text;
+    size_t length;
+};
+extern const struct ngridi_embedded_source ngridi_embedded_sources[];
+extern const size_t ngridi_embedded_source_count;
 
 /* ---- simulation internals (sim.c) ---- */
 

@@ -259,34 +259,46 @@ static void write_whole(const char *path, const char *text, size_t len, const ch
     fclose(f);
 }
 
-static const char *const kernel_files[] = {
-    "ngrid_shared.h", "physics.cl",    "lanes.cl",        "window.cl",
-    "step.cl",        "ngrid_sort.cl", "ngrid_gather.cl", "ngrid_gather_rows.cl",
-    "hash.cl",        "brute.cl",      "metrics.cl"};
-#define KERNEL_FILES (sizeof kernel_files / sizeof kernel_files[0])
 #define BROKEN_LINE "\n__kernel void ngrid_broken_on_purpose(void) { this is not OpenCL C }\n"
 
 /* Copies cl/ into dir, appending BROKEN_LINE to `broken` (NULL: none). */
 static void copy_kernels(const char *dir, const char *broken) {
-    for (size_t i = 0; i < KERNEL_FILES; i++) {
+    const char *name;
+    for (size_t i = 0; (name = ngridi_kernel_source_name(i)) != NULL; i++) {
         char from[4096], to[4096];
-        snprintf(from, sizeof from, "%s/%s", NGRID_CL_SOURCE_DIR, kernel_files[i]);
-        snprintf(to, sizeof to, "%s/%s", dir, kernel_files[i]);
+        snprintf(from, sizeof from, "%s/%s", NGRID_CL_SOURCE_DIR, name);
+        snprintf(to, sizeof to, "%s/%s", dir, name);
         size_t len;
         char *text = read_whole(from, &len);
-        int is_broken = broken && strcmp(broken, kernel_files[i]) == 0;
+        int is_broken = broken && strcmp(broken, name) == 0;
         write_whole(to, text, len, is_broken ? BROKEN_LINE : NULL);
         free(text);
     }
 }
 
 static void remove_kernels(const char *dir) {
-    for (size_t i = 0; i < KERNEL_FILES; i++) {
+    const char *name;
+    for (size_t i = 0; (name = ngridi_kernel_source_name(i)) != NULL; i++) {
         char path[4096];
-        snprintf(path, sizeof path, "%s/%s", dir, kernel_files[i]);
+        snprintf(path, sizeof path, "%s/%s", dir, name);
         unlink(path);
     }
     rmdir(dir);
+}
+
+/* The sources program.c builds from are the ones the build embedded: a file
+ * in cl/ that no program lists, or a listed one CMake missed, shows here. */
+static void test_kernel_sources_listed(void **state) {
+    (void)state;
+    size_t listed = 0;
+    for (const char *name; (name = ngridi_kernel_source_name(listed)) != NULL; listed++) {
+        size_t i = 0;
+        while (i < ngridi_embedded_source_count && strcmp(ngridi_embedded_sources[i].name, name))
+            i++;
+        if (i == ngridi_embedded_source_count) fail_msg("%s is listed but not embedded", name);
+    }
+    if (listed != ngridi_embedded_source_count)
+        fail_msg("%zu sources embedded, %zu listed", ngridi_embedded_source_count, listed);
 }
 
 /* Restores NGRID_KERNEL_DIR as the test found it. */
@@ -535,6 +547,7 @@ int main(void) {
         cmocka_unit_test(test_rejections_keep_state),
     };
     const struct CMUnitTest own[] = {
+        cmocka_unit_test(test_kernel_sources_listed),
         cmocka_unit_test(test_broken_kernel_source),
         cmocka_unit_test(test_unknown_device),
     };

@@ -626,6 +626,38 @@ static void test_wide_window_large_lattice(void **state) {
     free(counts);
 }
 
+/* A window change rebuilds only the neighborhood grid's programs, its sort
+ * and its gather (src/program.c): the uniform grid's, the brute force's, the
+ * metrics' and the step's kernels are those of the variant before. */
+static void test_window_rebuilds_only_ng(void **state) {
+    (void)state;
+    ngrid_context *ctx = NULL;
+    if (ngrid_context_create(NULL, &ctx) != NGRID_OK)
+        fail_msg("ngrid_context_create: %s", ngrid_context_errmsg(ctx));
+    ngrid_sim *sim = ngt_sim_create(ctx, 1000, 3);
+    const ngridi_kernels *before = sim->kernels;
+    int programs = ctx->program_count;
+    assert_int_equal(programs, NGRIDI_PROGRAM_GROUPS);
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 3));
+    const ngridi_kernels *after = sim->kernels;
+    assert_ptr_not_equal(before, after);
+    assert_int_equal(ctx->program_count, programs + 2);
+    assert_ptr_not_equal(before->gather, after->gather);
+    assert_ptr_not_equal(before->sort_lines, after->sort_lines);
+    assert_ptr_equal(before->hash_collide, after->hash_collide);
+    assert_ptr_equal(before->hash_check, after->hash_check);
+    assert_ptr_equal(before->brute_collide, after->brute_collide);
+    assert_ptr_equal(before->reduce, after->reduce);
+    assert_ptr_equal(before->integrate, after->integrate);
+    /* Back to the first window: its variant, cached, builds nothing. */
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 2));
+    assert_ptr_equal(sim->kernels, before);
+    assert_int_equal(ctx->program_count, programs + 2);
+    NGT_OK(ctx, ngrid_sim_step(sim, 1));
+    ngrid_sim_destroy(sim);
+    ngrid_context_destroy(ctx);
+}
+
 int main(void) {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_lattice_shape),
@@ -644,6 +676,7 @@ int main(void) {
         cmocka_unit_test(test_metric_probe_widths),
         cmocka_unit_test(test_counts_even_paper),
         cmocka_unit_test(test_wide_window_large_lattice),
+        cmocka_unit_test(test_window_rebuilds_only_ng),
     };
     return cmocka_run_group_tests_name("ngrid", tests, ngt_group_setup, ngt_group_teardown);
 }
