@@ -266,7 +266,7 @@ static void check_specialize(ngrid_context *ctx, uint32_t dims) {
 }
 
 /* Each test builds ~30 variants; a context of its own keeps the shared
- * context's program cache (NGRIDI_PROGRAM_CACHE_CAP) for the other tests. */
+ * context's variant cache (NGRIDI_VARIANT_CACHE_CAP) for the other tests. */
 static void with_own_context(void (*body)(ngrid_context *, uint32_t), uint32_t dims) {
     ngrid_context *ctx = NULL;
     int status = ngrid_context_create(NULL, &ctx);

@@ -16,8 +16,8 @@
  * Kernel variants: every specialised combination of parameters is its own
  * program (about a second to build once per process), so after
  * VARIANT_BUDGET variants the harness keeps new sims on the generic kernels
- * and ignores requests to specialise them; the program cache's own limit
- * (64) is never reached from here.
+ * and ignores requests to specialise them; the cache's own limit
+ * (NGRIDI_VARIANT_CACHE_CAP, 64) is never reached from here.
  *
  * Build: -DNGRID_FUZZ=ON with CC=clang (tests/fuzz/CMakeLists.txt); run:
  *   build-fuzz/tests/fuzz/fuzz_api -max_total_time=60 tests/fuzz/corpus */
@@ -147,7 +147,7 @@ static slot sims[MAX_SIMS];
 static float pos_a[MAX_N * 3], vel_a[MAX_N * 3], pos_b[MAX_N * 3], vel_b[MAX_N * 3];
 static uint32_t counts[MAX_N + 1];
 
-static int generic_only(void) { return ctx->program_count >= VARIANT_BUDGET; }
+static int generic_only(void) { return ctx->variant_count >= VARIANT_BUDGET; }
 
 static void op_create(input *in, slot *s) {
     if (s->sim) {
@@ -339,7 +339,7 @@ static void op_global(input *in) {
 }
 
 static void report(void) {
-    fprintf(stderr, "fuzz_api: %d kernel variants built on the context\n", ctx->program_count);
+    fprintf(stderr, "fuzz_api: %d kernel variants built on the context\n", ctx->variant_count);
 }
 
 int LLVMFuzzerInitialize(int *argc, char ***argv) {
