@@ -170,7 +170,7 @@ inline void lanes_store(ROWF sum_x, ROWF sum_y, ROWF sum_z, ROWU id, ROWI touchi
 }
 
 /* Lane l of a vector from a private array of NG_ROW_WIDTH records: a[l].c. */
-#if NG_ROW_WIDTH == 16 /* the neighborhood grid's (the UG runs at most 8) */
+#if NG_ROW_WIDTH == 16 /* a neighborhood-grid variant (its metrics run the UG); UG ones run 8 */
 #define LANES_OF(a, c)                                                                             \
     (ROWF)(a[0].c, a[1].c, a[2].c, a[3].c, a[4].c, a[5].c, a[6].c, a[7].c, a[8].c, a[9].c,         \
            a[10].c, a[11].c, a[12].c, a[13].c, a[14].c, a[15].c)
