@@ -5,8 +5,6 @@
 
 #include "method.h"
 
-#define RADIX_BITS 8
-#define RADIX_BINS (1u << RADIX_BITS)
 /* Most cells the grid may have, whatever the radius: past it cells grow. */
 #define MAX_GRID_CELLS (1u << 22)
 #define SCAN_GROUP 256
@@ -69,8 +67,8 @@ static int reserve(ngrid_sim *sim) {
     for (size_t i = 0; i < 4 && status == NGRID_OK; i++)
         status = ngridi_buffer_reserve(ctx, per_record[i], records);
     if (status == NGRID_OK)
-        status =
-            ngridi_buffer_reserve(ctx, &h->hist, (size_t)RADIX_BINS * h->chunks * sizeof(cl_uint));
+        status = ngridi_buffer_reserve(ctx, &h->hist,
+                                       (size_t)NGRIDI_RADIX_BINS * h->chunks * sizeof(cl_uint));
     size_t ranges = ((size_t)grid.cell_count + 1) * sizeof(cl_uint);
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &h->cell_first, ranges);
     if (status == NGRID_OK) h->cell_capacity = grid.cell_count;
@@ -82,7 +80,7 @@ static int radix_pass(ngrid_sim *sim, int in, uint32_t shift, int phase) {
     const ngridi_kernels *k = sim->kernels;
     ngridi_hash_buffers *h = &sim->hash;
     cl_uint records = sim->cells, chunks = h->chunks, chunk_len = (records + chunks - 1) / chunks;
-    cl_uint sh = shift, hist_len = RADIX_BINS * chunks;
+    cl_uint sh = shift, hist_len = NGRIDI_RADIX_BINS * chunks;
     cl_int err = CL_SUCCESS;
     err |= clSetKernelArg(k->radix_count, 0, sizeof(cl_mem), &h->keys[in]);
     err |= clSetKernelArg(k->radix_count, 1, sizeof(cl_mem), &h->hist);
@@ -132,7 +130,7 @@ int ngridi_hash_organize(ngrid_sim *sim, ngridi_state *st, int phase) {
     while (bits < 32 && (1ull << bits) <= cells)
         bits++;
     int in = 0;
-    for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += RADIX_BITS) {
+    for (uint32_t shift = 0; shift < bits && status == NGRID_OK; shift += NGRIDI_RADIX_BITS) {
         status = radix_pass(sim, in, shift, phase);
         in = 1 - in;
     }

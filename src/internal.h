@@ -8,36 +8,21 @@
 
 #include "ngrid/ngrid.h"
 
+/* ngridi_physics, ngridi_grid and the constants the kernels also read. */
+#include "../cl/ngrid_shared.h"
+NGRIDI_STATIC_CHECK(integrator_euler, NGRIDI_INTEGRATOR_EULER == NGRID_INTEGRATOR_EULER);
+NGRIDI_STATIC_CHECK(shape_box, NGRIDI_SHAPE_BOX == NGRID_SHAPE_BOX);
+
 #define NGRIDI_ERRMSG_CAP 16384
-#define NGRIDI_PROGRAM_CACHE_CAP 64
+/* Variants (sets of kernels) a context keeps, and programs: a variant takes
+ * one program of each of program.c's NGRIDI_PROGRAM_GROUPS groups. */
+#define NGRIDI_VARIANT_CACHE_CAP 64
+#define NGRIDI_PROGRAM_GROUPS 6
+#define NGRIDI_PROGRAM_CACHE_CAP (NGRIDI_PROGRAM_GROUPS * NGRIDI_VARIANT_CACHE_CAP)
 #define NGRIDI_OPTIONS_CAP 512
 #define NGRIDI_PHASES 4 /* NGRID_PHASE_ORGANIZE..TOTAL */
 
-/* Physics parameters as every kernel receives them (mirrors cl/physics.cl).
- * Only 4-byte members, so host and device layouts agree. */
-typedef struct ngridi_physics {
-    float time_step;
-    float radius;
-    float spring;
-    float damping;
-    float shear;
-    float attraction;
-    float boundary_damping;
-    float global_damping;
-    float gravity[4];  /* x, y, z, unused */
-    float collider[4]; /* x, y, z, radius */
-    float box_min;
-    float box_max;
-    float max_speed;
-    float kick; /* velocity update scale: 0.5 on VERLET's first step, else 1 */
-    uint32_t particle_count;
-    uint32_t walls;
-    uint32_t integrator;
-    uint32_t shape;
-    uint32_t track_motion;
-} ngridi_physics;
-
-/* The kernels of one program variant; created once with the program. */
+/* The kernels of one variant, from one program of each group (program.c). */
 typedef struct ngridi_kernels {
     cl_kernel place;             /* id-order staging -> lattice records */
     cl_kernel extract;           /* lattice records -> id-order staging */
@@ -75,14 +60,6 @@ typedef struct ngridi_kernels {
  * table against it at compile time). */
 #define NGRIDI_KERNEL_COUNT 28
 
-/* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
-typedef struct ngridi_grid {
-    float origin;
-    float inv_cell;
-    uint32_t size[4];
-    uint32_t cell_count;
-} ngridi_grid;
-
 /* Buffers of the uniform grid, allocated when first needed. */
 typedef struct ngridi_hash_buffers {
     cl_mem keys[2], vals[2]; /* (cell, record) pairs, double-buffered per radix pass */
@@ -112,11 +89,20 @@ typedef struct ngridi_probe_buffers {
     cl_mem values, partials;
 } ngridi_probe_buffers;
 
+/* A program of one group (program.c), built with its share of a variant's
+ * options; kernels holds its group's kernels, the other members NULL. */
 typedef struct ngridi_program {
+    int group;
     char options[NGRIDI_OPTIONS_CAP];
     cl_program program;
     ngridi_kernels kernels;
 } ngridi_program;
+
+/* A variant: the kernels for one set of build options and lane width. */
+typedef struct ngridi_variant {
+    char options[NGRIDI_OPTIONS_CAP];
+    ngridi_kernels kernels;
+} ngridi_variant;
 
 struct ngrid_context {
     cl_device_id device;
@@ -133,7 +119,9 @@ struct ngrid_context {
     char device_name[512];
     char errmsg[NGRIDI_ERRMSG_CAP];
     ngridi_program programs[NGRIDI_PROGRAM_CACHE_CAP];
-    int program_count;
+    int program_count; /* each holds a reference to cl */
+    ngridi_variant variants[NGRIDI_VARIANT_CACHE_CAP];
+    int variant_count;
 };
 
 /* Search methods' ids run 1..NGRIDI_METHOD_LAST, NGRID_PARAM_METHOD's
@@ -145,16 +133,10 @@ enum { NGRIDI_IPARAMS = 12 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 19 };
 
-#define NGRIDI_MAX_RADIUS 8
 /* Windows up to this radius are compiled for their radius (unrolled, as
  * ROW_UNROLL in cl/ngrid_gather_rows.cl); larger ones share one build. */
 #define NGRIDI_UNROLLED_MAX_RADIUS 3
 #define NGRIDI_MAX_RADIUS_SLOTS (NGRIDI_MAX_RADIUS + 1)
-/* The recall check's lattice-offset bins per axis, 0..NGRIDI_MAX_RADIUS + 1,
- * the last holding the farther ones (NG_CHECK_BINS in cl/hash.cl); its
- * histogram has one bin per (x, y, z) offset: x + BINS (y + BINS z). */
-#define NGRIDI_CHECK_BINS (NGRIDI_MAX_RADIUS + 2)
-#define NGRIDI_CHECK_HISTOGRAM (NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS * NGRIDI_CHECK_BINS)
 
 /* The recall of every window (radius x, y, z per axis, each
  * 0..NGRIDI_MAX_RADIUS) on one lattice, from a check's histogram (window.c). */
@@ -281,11 +263,23 @@ int ngridi_param_kind(int param);
 
 /* ---- programs (program.c) ---- */
 
-/* The program variant for these build options, built on first use. */
-/* The variant built with `options`, whose lane kernels run lane_width lanes. */
+/* The variant built with `options`, whose lane kernels run lane_width lanes:
+ * every group's program for its share of the options, each built on first
+ * use. BUILD with the build log in errmsg. */
 int ngridi_program_get(ngrid_context *ctx, const char *options, uint32_t lane_width,
                        const ngridi_kernels **out);
 void ngridi_program_cache_release(ngrid_context *ctx);
+/* The file name of the index-th kernel source (cl/), NULL past the last:
+ * what NGRID_KERNEL_DIR must hold. */
+const char *ngridi_kernel_source_name(size_t index);
+/* The kernel sources as the build embedded them (embedded_kernels.c). */
+struct ngridi_embedded_source {
+    const char *name;
+    const char *text;
+    size_t length;
+};
+extern const struct ngridi_embedded_source ngridi_embedded_sources[];
+extern const size_t ngridi_embedded_source_count;
 
 /* The physics parameters as the kernels take them (params.c). */
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out);
@@ -506,16 +500,6 @@ enum {
     NGRIDI_SORT_PATH_GROUP = 2,  /* a work-group per line */
     NGRIDI_SORT_PATH_GLOBAL = 3  /* every stage in global memory */
 };
-
-/* The structure-of-arrays copy of the lattice (cl/ngrid_gather.cl): x, y,
- * z, vx, vy, vz and the id's bits, each array padded with +inf by
- * NGRIDI_ROW_PAD cells on both sides (passed to the kernels as NG_ROW_PAD). */
-#define NGRIDI_SOA_ARRAYS 7
-#define NGRIDI_ROW_PAD 32
-/* The largest radius the row gather's padding allows: its loads reach
- * NG_ROW_WIDTH - 1 + r cells past a row, and NG_ROW_WIDTH is at most 16
- * (passed to the kernels as NG_ROW_MAX_RADIUS). */
-#define NGRIDI_ROW_MAX_RADIUS (NGRIDI_ROW_PAD - 16 + 1)
 
 /* Work-group size of the vector-lane kernels (ngrid_gather_rows,
  * ngrid_hash_collide_lanes): PoCL keeps a whole group's private

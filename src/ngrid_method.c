@@ -3,9 +3,6 @@
  * and before the exact completion adds what the window missed. */
 #include "method.h"
 
-/* As ROW_PREFILTER_RADIUS in cl/ngrid_gather.cl. */
-#define GATHER_ROW_PREFILTER_RADIUS 3
-
 /* The row gather also needs padding for the window along its rows (x):
  * radii up to its cap. */
 static int use_row_gather(const ngrid_sim *sim) {
@@ -43,7 +40,7 @@ static int gather(ngrid_sim *sim, ngridi_state *st) {
     err |= clSetKernelArg(g, arg++, sizeof phys, &phys);
     NGRIDI_CL(ctx, err);
     /* The per-cell kernel reads the copy only in its row prefilter (x radius >= 3). */
-    int status = rows || window.s[0] >= GATHER_ROW_PREFILTER_RADIUS
+    int status = rows || window.s[0] >= NGRIDI_ROW_PREFILTER_RADIUS
                      ? ngridi_enqueue(sim, k->pack, cells, 0, NGRID_PHASE_GATHER)
                      : NGRID_OK;
     cl_uint width = k->lane_width;

@@ -20,11 +20,8 @@ uint32_t ngridi_lane_width(const ngrid_context *ctx, const int64_t *iparam) {
 
 void ngridi_variant_options(const ngrid_sim *sim, const int64_t *iparam, const int window[3],
                             char *buf, size_t cap) {
-    snprintf(buf, cap,
-             "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u -DNG_ROW_PAD=%d -DNG_ROW_MAX_RADIUS=%d "
-             "-DNG_CHECK_BINS=%d",
-             sim->dims, ngridi_lane_width(sim->ctx, iparam), NGRIDI_ROW_PAD, NGRIDI_ROW_MAX_RADIUS,
-             NGRIDI_CHECK_BINS);
+    snprintf(buf, cap, "-DNG_DIMS=%u -DNG_ROW_WIDTH=%u", sim->dims,
+             ngridi_lane_width(sim->ctx, iparam));
     if (sim->ctx->is_pocl) append(buf, cap, " -DNG_POCL=%d", 1);
     if (sim->ctx->correct_div_sqrt) append(buf, cap, " -cl-fp32-correctly-rounded-divide-sqrt", 0);
     if (!iparam[NGRID_PARAM_SPECIALIZE - 100]) return; /* generic: run-time branches */
