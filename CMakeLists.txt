@@ -61,7 +61,7 @@ find_library(MATH_LIBRARY m)
 
 # Embed every cl/*.cl as a byte array in the build tree (never committed).
 set(NGRID_CL_SOURCES cl/physics.cl cl/ngrid_sort.cl cl/ngrid_gather.cl cl/ngrid_gather_rows.cl
-    cl/hash.cl cl/metrics.cl)
+    cl/hash.cl cl/metrics.cl cl/position.cl)
 set(NGRID_EMBEDDED_C ${CMAKE_CURRENT_BINARY_DIR}/embedded_kernels.c)
 set(NGRID_CL_ABS "")
 foreach(f ${NGRID_CL_SOURCES})
@@ -77,7 +77,7 @@ add_custom_command(
 
 set(NGRID_LIB_SOURCES
     src/error.c src/context.c src/program.c src/device.c src/state.c src/variant.c src/sim.c src/params.c src/ngrid_sort.c src/ngrid_method.c
-    src/hash_method.c src/brute_method.c src/method.c src/metrics.c
+    src/hash_method.c src/brute_method.c src/method.c src/metrics.c src/position.c
     src/scenes.c src/reference.c src/lattice.c src/recall_check.c src/search_cost.c src/window.c
     src/completion.c
     ${NGRID_EMBEDDED_C})

@@ -25,6 +25,19 @@ static int search(ngrid_sim *sim, ngridi_state *st) {
     return ngridi_enqueue(sim, c, records, tile, NGRID_PHASE_GATHER);
 }
 
+static int list(ngrid_sim *sim, ngridi_state *st) {
+    cl_kernel k = sim->kernels->position_list_all;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells, arg = 0;
+    int status = ngridi_position_list_args(sim, st, k, &arg);
+    if (status != NGRID_OK) return status;
+    cl_int err = clSetKernelArg(k, arg++, sizeof records, &records);
+    err |= clSetKernelArg(k, arg++, sizeof phys, &phys);
+    NGRIDI_CL(sim->ctx, err);
+    return ngridi_enqueue(sim, k, records, 0, NGRID_PHASE_GATHER);
+}
+
 const ngridi_method ngridi_brute_force = {
     .id = NGRID_METHOD_BRUTE_FORCE,
     .name = "brute",
@@ -32,5 +45,6 @@ const ngridi_method ngridi_brute_force = {
     .keeps_lattice_order = 1, /* it reads the records where they are */
     .max_lane_width = 0,
     .search = search,
+    .list = list,
     .release = NULL,
 };

@@ -79,22 +79,17 @@ static int map_cells(ngrid_sim *sim, const ngridi_state *st, int phase) {
     return ngridi_enqueue(sim, at, cells, 0, phase);
 }
 
-int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st) {
+/* The completion kernels' arguments from cell_of on (ngrid_complete's and
+ * ngrid_position_list_complete's), then the launch over the owners. */
+static int enqueue_owners(ngrid_sim *sim, ngridi_state *st, cl_kernel add, cl_uint arg) {
     ngridi_completion *k = &sim->completion;
-    if (k->owner_count == 0) return NGRID_OK;
     ngrid_context *ctx = sim->ctx;
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint owners = k->owner_count;
     cl_uint lx = sim->lattice[0], ly = sim->lattice[1];
     cl_int4 window = {{sim->window[0], sim->window[1], sim->window[2], 0}};
-    cl_kernel add = sim->kernels->complete;
     cl_int err = CL_SUCCESS;
-    cl_uint arg = 0;
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->pos[st->cur]);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->vel[st->cur]);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->force);
-    err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &st->counts);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->cell_of);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->owners);
     err |= clSetKernelArg(add, arg++, sizeof(cl_mem), &k->start);
@@ -107,6 +102,25 @@ int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st) {
     NGRIDI_CL(ctx, err);
     int status = map_cells(sim, st, NGRID_PHASE_GATHER);
     return status == NGRID_OK ? ngridi_enqueue(sim, add, owners, 0, NGRID_PHASE_GATHER) : status;
+}
+
+int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st) {
+    if (sim->completion.owner_count == 0) return NGRID_OK;
+    cl_kernel add = sim->kernels->complete;
+    cl_int err = clSetKernelArg(add, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(add, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(add, 2, sizeof(cl_mem), &st->force);
+    err |= clSetKernelArg(add, 3, sizeof(cl_mem), &st->counts);
+    NGRIDI_CL(sim->ctx, err);
+    return enqueue_owners(sim, st, add, 4);
+}
+
+int ngridi_completion_enqueue_list(ngrid_sim *sim, ngridi_state *st) {
+    if (sim->completion.owner_count == 0) return NGRID_OK;
+    cl_kernel add = sim->kernels->position_list_complete;
+    cl_uint arg = 0;
+    int status = ngridi_position_list_args(sim, st, add, &arg);
+    return status == NGRID_OK ? enqueue_owners(sim, st, add, arg) : status;
 }
 
 static int cl_status(ngrid_context *ctx, cl_int err, const char *call) {

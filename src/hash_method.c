@@ -217,6 +217,25 @@ static int search(ngrid_sim *sim, ngridi_state *st) {
     return status == NGRID_OK ? collide(sim, st) : status;
 }
 
+static int list(ngrid_sim *sim, ngridi_state *st) {
+    int status = ngridi_hash_organize(sim, st, NGRID_PHASE_ORGANIZE);
+    if (status != NGRID_OK) return status;
+    cl_kernel k = sim->kernels->position_list_cells;
+    ngridi_grid grid;
+    grid_shape(sim, &grid);
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells, arg = 0;
+    status = ngridi_position_list_args(sim, st, k, &arg);
+    if (status != NGRID_OK) return status;
+    cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
+    err |= clSetKernelArg(k, arg++, sizeof records, &records);
+    err |= clSetKernelArg(k, arg++, sizeof grid, &grid);
+    err |= clSetKernelArg(k, arg++, sizeof phys, &phys);
+    NGRIDI_CL(sim->ctx, err);
+    return ngridi_enqueue(sim, k, records, 0, NGRID_PHASE_GATHER);
+}
+
 const ngridi_method ngridi_uniform_grid = {
     .id = NGRID_METHOD_UNIFORM_GRID,
     .name = "ug",
@@ -226,5 +245,6 @@ const ngridi_method ngridi_uniform_grid = {
      * idle: 16 lanes measured slower than 8 (data/bench/NOTES.md, "Tuning constants"). */
     .max_lane_width = 8,
     .search = search,
+    .list = list,
     .release = release,
 };

@@ -67,13 +67,21 @@ typedef struct ngridi_kernels {
     cl_kernel hash_check; /* recall check: exact contacts by lattice distance (uniform grid) */
     cl_kernel cell_of;    /* exact completion: each id's cell */
     cl_kernel complete;   /* exact completion: listed contacts beyond the window */
+    /* NGRID_INTEGRATOR_POSITION (cl/position.cl, src/position.c). */
+    cl_kernel position_list_window;   /* NG: partners in the window */
+    cl_kernel position_list_complete; /* NG: the completion's partners beyond it */
+    cl_kernel position_list_cells;    /* UG: partners in the 3^d cells */
+    cl_kernel position_list_all;      /* brute force: every record */
+    cl_kernel position_predict;
+    cl_kernel position_iterate; /* one Jacobi iteration */
+    cl_kernel position_finalize;
     /* Last (release_kernels counts the kernels up to it): NG_ROW_WIDTH of this
      * variant, which sizes its lane kernels' launches. */
     uint32_t lane_width;
 } ngridi_kernels;
 /* How many cl_kernel members come before lane_width (program.c checks its
  * table against it at compile time). */
-#define NGRIDI_KERNEL_COUNT 28
+#define NGRIDI_KERNEL_COUNT 35
 
 /* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
 typedef struct ngridi_grid {
@@ -104,6 +112,16 @@ typedef struct ngridi_state {
     cl_mem sort_flags;     /* incremental sort: dirty, swapped, moved (cl/ngrid_sort.cl) */
     int lattice_valid;     /* records are in lattice order (not after the uniform grid) */
 } ngridi_state;
+
+/* NGRID_INTEGRATOR_POSITION's buffers (position.c), allocated on first use:
+ * each record's partners for the step (cap record indices), their
+ * lambdas, and the predicted positions (ping-pong). */
+typedef struct ngridi_position {
+    cl_mem pred[2];
+    cl_mem list, list_len, lambda;
+    cl_mem overflow; /* one uint: partners dropped past cap, since creation */
+    uint32_t cap;
+} ngridi_position;
 
 /* Scratch of ngrid_sim_measure: a state to run searches on. */
 typedef struct ngridi_probe_buffers {
@@ -139,7 +157,7 @@ struct ngrid_context {
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
 enum { NGRIDI_IPARAMS = 12 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
-enum { NGRIDI_FPARAMS = 19 };
+enum { NGRIDI_FPARAMS = 20 };
 
 #define NGRIDI_MAX_RADIUS 8
 /* Windows up to this radius are compiled for their radius (unrolled, as
@@ -231,6 +249,7 @@ struct ngrid_sim {
     ngridi_probe_buffers probe;
     ngridi_check check;
     ngridi_completion completion;
+    ngridi_position position;
 
     const ngridi_kernels *kernels; /* the current variant's, owned by the context */
     uint64_t steps_done;
@@ -465,8 +484,25 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
                           uint32_t *found_count);
 /* Whether a packed offset (as ngridi_exact_contacts lists) lies in window. */
 int ngridi_offset_in_window(uint32_t packed, const int window[3]);
+/* The same lists into NGRID_INTEGRATOR_POSITION's partner lists. */
+int ngridi_completion_enqueue_list(ngrid_sim *sim, ngridi_state *st);
 void ngridi_completion_clear(ngrid_sim *sim);
 void ngridi_completion_release(ngrid_sim *sim);
+
+/* ---- the position solver (position.c) ---- */
+
+/* NGRID_PARAM_SOLVER_ITERATIONS's default (measured: README, "Integrators"). */
+#define NGRIDI_SOLVER_ITERATIONS 10
+
+/* One NGRID_INTEGRATOR_POSITION step of st: the method's list, predict,
+ * NGRID_PARAM_SOLVER_ITERATIONS Jacobi iterations, finalize. */
+int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method);
+/* Sets a list kernel's first arguments (pos, vel, list, list_len, counts,
+ * overflow, cap); *arg is the next one's index. */
+int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel k, cl_uint *arg);
+void ngridi_position_release(ngrid_sim *sim);
+/* Test hook: partners the lists dropped past their capacity since creation. */
+int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped);
 
 /* ---- scenes (scenes.c) ---- */
 

@@ -43,6 +43,13 @@ int ngridi_method_search(ngrid_sim *sim, ngridi_state *st, int method) {
     return status;
 }
 
+int ngridi_method_list(ngrid_sim *sim, ngridi_state *st, int method) {
+    const ngridi_method *m = ngridi_method_of(method);
+    int status = m->list(sim, st);
+    if (!m->keeps_lattice_order) st->lattice_valid = 0;
+    return status;
+}
+
 void ngridi_methods_release(ngrid_sim *sim) {
     for (int id = 1; id < METHOD_SLOTS; id++)
         if (methods[id]->release) methods[id]->release(sim);

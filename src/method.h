@@ -25,6 +25,9 @@ typedef struct ngridi_method {
      * st->overlap. Scratch the method keeps is the sim's, shared by every
      * state. */
     int (*search)(ngrid_sim *sim, ngridi_state *st);
+    /* Organizes st as search does, then lists each record's partners for
+     * the position solver (ngridi_position_list_args) instead of colliding. */
+    int (*list)(ngrid_sim *sim, ngridi_state *st);
     /* Frees that scratch; NULL when it keeps none. */
     void (*release)(ngrid_sim *sim);
 } ngridi_method;
@@ -42,6 +45,8 @@ const ngridi_method *ngridi_method_reference(void);
 int ngridi_search_method(const ngrid_sim *sim);
 /* Runs method's search on st, as its descriptor says. */
 int ngridi_method_search(ngrid_sim *sim, ngridi_state *st, int method);
+/* Runs method's list on st, as its descriptor says. */
+int ngridi_method_list(ngrid_sim *sim, ngridi_state *st, int method);
 /* Frees every method's scratch. */
 void ngridi_methods_release(ngrid_sim *sim);
 

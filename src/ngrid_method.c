@@ -58,6 +58,27 @@ static int search(ngrid_sim *sim, ngridi_state *st) {
     return status == NGRID_OK ? gather(sim, st) : status;
 }
 
+/* The window's partners, then the completion's beyond it. */
+static int list(ngrid_sim *sim, ngridi_state *st) {
+    int status = ngridi_ng_sort(sim, st);
+    if (status != NGRID_OK) return status;
+    cl_kernel k = sim->kernels->position_list_window;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint lx = sim->lattice[0], ly = sim->lattice[1], lz = sim->lattice[2], arg = 0;
+    cl_int4 window = {{sim->window[0], sim->window[1], sim->window[2], 0}};
+    status = ngridi_position_list_args(sim, st, k, &arg);
+    if (status != NGRID_OK) return status;
+    cl_int err = clSetKernelArg(k, arg++, sizeof lx, &lx);
+    err |= clSetKernelArg(k, arg++, sizeof ly, &ly);
+    err |= clSetKernelArg(k, arg++, sizeof lz, &lz);
+    err |= clSetKernelArg(k, arg++, sizeof window, &window);
+    err |= clSetKernelArg(k, arg++, sizeof phys, &phys);
+    NGRIDI_CL(sim->ctx, err);
+    status = ngridi_enqueue(sim, k, sim->cells, 0, NGRID_PHASE_GATHER);
+    return status == NGRID_OK ? ngridi_completion_enqueue_list(sim, st) : status;
+}
+
 const ngridi_method ngridi_neighborhood_grid = {
     .id = NGRID_METHOD_NEIGHBORHOOD_GRID,
     .name = "ng",
@@ -65,5 +86,6 @@ const ngridi_method ngridi_neighborhood_grid = {
     .keeps_lattice_order = 1,
     .max_lane_width = 0,
     .search = search,
+    .list = list,
     .release = NULL,
 };

@@ -126,7 +126,14 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_integrate", &k->integrate},
                  {"ngrid_hash_check", &k->hash_check},
                  {"ngrid_cell_of", &k->cell_of},
-                 {"ngrid_complete", &k->complete}};
+                 {"ngrid_complete", &k->complete},
+                 {"ngrid_position_list_window", &k->position_list_window},
+                 {"ngrid_position_list_complete", &k->position_list_complete},
+                 {"ngrid_position_list_cells", &k->position_list_cells},
+                 {"ngrid_position_list_all", &k->position_list_all},
+                 {"ngrid_position_predict", &k->position_predict},
+                 {"ngrid_position_iterate", &k->position_iterate},
+                 {"ngrid_position_finalize", &k->position_finalize}};
     /* Every kernel member of ngridi_kernels, and only those, is in the table. */
     typedef char table_covers_every_kernel[sizeof table / sizeof table[0] == NGRIDI_KERNEL_COUNT &&
                                                    offsetof(ngridi_kernels, lane_width) ==

@@ -89,6 +89,7 @@ void ngrid_sim_destroy(ngrid_sim *sim) {
     ngridi_step_events_release(sim);
     ngridi_check_destroy(sim);
     ngridi_completion_release(sim);
+    ngridi_position_release(sim);
     release_buffers(sim);
     ngridi_methods_release(sim);
     ngridi_probe_release(sim);
@@ -382,9 +383,15 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
             sim->check.timed_method = ngridi_search_method(sim);
             memcpy(sim->check.timed_window, sim->window, sizeof sim->window);
         }
-        int status = ngridi_method_search(sim, &sim->state, ngridi_search_method(sim));
-        sim->check.timing = 0;
-        if (status == NGRID_OK) status = integrate(sim);
+        int status;
+        if (sim->iparam[NGRID_PARAM_INTEGRATOR - 100] == NGRID_INTEGRATOR_POSITION) {
+            status = ngridi_position_step(sim, &sim->state, ngridi_search_method(sim));
+            sim->check.timing = 0;
+        } else {
+            status = ngridi_method_search(sim, &sim->state, ngridi_search_method(sim));
+            sim->check.timing = 0;
+            if (status == NGRID_OK) status = integrate(sim);
+        }
         sim->recording = 0;
         if (status != NGRID_OK) return status;
         sim->steps_done++;

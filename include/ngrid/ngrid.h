@@ -140,10 +140,25 @@ NGRID_API const char *ngrid_method_name(int method);
  *   first step after a scene load or state write kicks by dt/2.
  * So EULER with parameters s at time step dt is the physical form with
  * s/dt: SPRING_physical = SPRING_euler/dt, likewise DAMPING, SHEAR and
- * ATTRACTION. Walls clamp and reflect (BOUNDARY_DAMPING) for all three. */
+ * ATTRACTION. Walls clamp and reflect (BOUNDARY_DAMPING) for all three.
+ * POSITION is a position-based contact solver (XPBD) on the same neighbour
+ *   sets: each step the method lists, per particle, the partners whose
+ *   straight-line relative motion over dt comes within 2.25R (once per
+ *   step: a contact between two particles that were farther apart at the
+ *   step's start waits for the next step); it predicts p* = p + dt*v after
+ *   v += g*dt, GLOBAL_DAMPING and MAX_SPEED; then SOLVER_ITERATIONS Jacobi
+ *   iterations project every listed contact to |relPos| >= 2R (compliance
+ *   COMPLIANCE, 0 = rigid: XPBD with alpha = COMPLIANCE, so COMPLIANCE =
+ *   1/SPRING_physical is the implicit spring), each particle averaging its
+ *   own corrections, then the collider and the walls; v = (p* - p)/dt, and
+ *   DAMPING and SHEAR (physical units, as SYMPLECTIC_EULER) act on the
+ *   relative velocity of the contacts at the end, each contact removing at
+ *   most its share of it; walls reflect by BOUNDARY_DAMPING. SPRING and
+ *   ATTRACTION are not used. Deterministic, no float atomics. */
 #define NGRID_INTEGRATOR_EULER 1
 #define NGRID_INTEGRATOR_SYMPLECTIC_EULER 2
 #define NGRID_INTEGRATOR_VERLET 3
+#define NGRID_INTEGRATOR_POSITION 4
 
 /* Particle shapes (NGRID_PARAM_SHAPE). */
 #define NGRID_SHAPE_SPHERE 1 /* circle in 2D */
@@ -164,6 +179,8 @@ NGRID_API const char *ngrid_method_name(int method);
     108                         /* 1: keep the last step's profiling events for                    \
                                    ngrid_sim_phase_ms; 0: none (phase_ms gives STATE) */
 #define NGRID_PARAM_LATTICE 109 /* NGRID_LATTICE_*, default AUTO */
+/* Jacobi iterations per step of NGRID_INTEGRATOR_POSITION, 1..256. */
+#define NGRID_PARAM_SOLVER_ITERATIONS 110
 #define NGRID_PARAM_TIME_STEP 200
 #define NGRID_PARAM_PARTICLE_RADIUS 201 /* may change at any time */
 #define NGRID_PARAM_SPRING 202
@@ -182,6 +199,9 @@ NGRID_API const char *ngrid_method_name(int method);
 #define NGRID_PARAM_COLLIDER_Z 215
 #define NGRID_PARAM_COLLIDER_RADIUS 216
 #define NGRID_PARAM_MAX_SPEED 217 /* speed clamp per step; 0 = off */
+/* NGRID_INTEGRATOR_POSITION's contact compliance (XPBD alpha, the inverse
+ * of a stiffness in physical units), 0..1e6; 0 = rigid, the default. */
+#define NGRID_PARAM_COMPLIANCE 219
 /* The neighborhood grid keeps its estimated contact recall at or above this
  * (default 0.99): it picks the window's radius per lattice axis
  * (ngrid_sim_window_radius; NG_RADIUS then reads back the largest),

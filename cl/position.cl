@@ -1,0 +1,341 @@
+/* NGRID_INTEGRATOR_POSITION: a position-based (XPBD) contact solver on the
+ * neighbour sets of any method (src/position.c).
+ *
+ * 1. List: the method's search, in list mode, records for each record the
+ *    partners (record indices, this step's order) that may touch within the
+ *    step: the closest approach of the pair's straight-line relative motion
+ *    over dt comes within 2R + POSITION_MARGIN R. The test is symmetric in
+ *    the pair, so if i lists j then j lists i. At most `cap` partners per
+ *    record; the rest are dropped and counted in *overflow.
+ * 2. Predict: v += g dt, global damping, speed clamp; x* = x + v dt.
+ * 3. Iterate (Jacobi, K times, ping-pong): each record projects its own
+ *    listed contacts to non-penetration, XPBD with compliance alpha
+ *    (alpha~ = alpha / dt^2, accumulated lambda per list entry, clamped to
+ *    push only), averages the corrections over its active contacts with
+ *    relaxation omega, then the collider and the walls as constraints.
+ *    Each record writes only its own position and lambdas: no atomics.
+ * 4. Finalize: v = (x* - x) / dt, friction and damping at velocity level
+ *    from SHEAR and DAMPING (physical units), wall bounce (BOUNDARY_DAMPING),
+ *    and the record moves to x*.
+ *
+ * Needs cl/hash.cl (ngrid_grid, cell_block) and cl/ngrid_gather.cl
+ * (in_window) before it. */
+
+/* Margin of the list's reach, in R: pairs that end a step this close are
+ * listed, so contacts forming between two steps' lists start projected. */
+#define POSITION_MARGIN 0.25f
+
+/* Whether the pair (rel_pos = pB - pA, rel_vel = vB - vA) comes within
+ * 2R + margin during the step: the closest approach of rel_pos + t rel_vel
+ * dt over t in [0, 1]. Symmetric: negating both gives the same bits. */
+inline int position_may_touch(float4 rel_pos, float4 rel_vel, ngrid_physics P) {
+    float4 motion = rel_vel * P.time_step;
+    float mm = dot_dims(motion, motion);
+    float t = mm > 0.0f ? clamp(-dot_dims(rel_pos, motion) / mm, 0.0f, 1.0f) : 0.0f;
+    float4 closest = rel_pos + motion * t;
+    float reach = (2.0f + POSITION_MARGIN) * P.radius;
+    if (SHAPE(P) == SHAPE_BOX) return boxes_within(closest, reach);
+    return dot_dims(closest, closest) < reach * reach;
+}
+
+/* Adds partner j of record c when the pair may touch; counts a contact
+ * (the search's count: touching now) when it does. */
+inline void position_consider(__global const float4 *pos, __global const float4 *vel, uint c,
+                              uint j, float4 p, float4 v, uint cap, __global uint *list,
+                              uint *len, uint *touching, __global uint *overflow,
+                              ngrid_physics P) {
+    float4 q = pos[j];
+    if (record_id(q) >= P.particle_count) return;
+    float4 rel_pos = dims_mask(q - p);
+    if (!position_may_touch(rel_pos, dims_mask(vel[j] - v), P)) return;
+    float4 n;
+    float dist;
+    if (shape_contact(rel_pos, 2.0f * P.radius, record_id(p), record_id(q), &n, &dist, P))
+        (*touching)++;
+    if (*len < cap)
+        list[(size_t)c * cap + (*len)++] = j;
+    else
+        atomic_inc(overflow);
+}
+
+/* The neighborhood grid's window of cell c, clipped at the lattice border. */
+__kernel void ngrid_position_list_window(__global const float4 *pos, __global const float4 *vel,
+                                         __global uint *list, __global uint *list_len,
+                                         __global uint *counts, __global uint *overflow, uint cap,
+                                         uint lx, uint ly, uint lz, int4 window, ngrid_physics P) {
+    uint c = get_global_id(0);
+    if (c >= lx * ly * lz) return;
+    float4 p = pos[c];
+    uint id = record_id(p), len = 0, touching = 0;
+    if (id < P.particle_count) {
+        float4 v = vel[c];
+        int cx = (int)(c % lx), cy = (int)((c / lx) % ly), cz = (int)(c / (lx * ly));
+        int x0 = max(cx - window.x, 0), x1 = min(cx + window.x, (int)lx - 1);
+        int y0 = max(cy - window.y, 0), y1 = min(cy + window.y, (int)ly - 1);
+        int z0 = max(cz - window.z, 0), z1 = min(cz + window.z, (int)lz - 1);
+        for (int z = z0; z <= z1; z++)
+            for (int y = y0; y <= y1; y++) {
+                uint row = (uint)(y + (int)ly * z) * lx;
+                for (int x = x0; x <= x1; x++) {
+                    uint j = row + (uint)x;
+                    if (j != c)
+                        position_consider(pos, vel, c, j, p, v, cap, list, &len, &touching,
+                                          overflow, P);
+                }
+            }
+        counts[id] = touching;
+    }
+    list_len[c] = len;
+}
+
+/* The exact completion's lists (src/completion.c) added to the window's:
+ * each owner appends its partners beyond the window. */
+__kernel void ngrid_position_list_complete(
+    __global const float4 *pos, __global const float4 *vel, __global uint *list,
+    __global uint *list_len, __global uint *counts, __global uint *overflow, uint cap,
+    __global const uint *cell_of, __global const uint *owners, __global const uint *start,
+    uint owner_count, __global const uint *partners, uint lx, uint ly, int4 window,
+    ngrid_physics P) {
+    uint k = get_global_id(0);
+    if (k >= owner_count) return;
+    uint id = owners[k], c = cell_of[id];
+    float4 p = pos[c], v = vel[c];
+    int cx = (int)(c % lx), cy = (int)((c / lx) % ly), cz = (int)(c / (lx * ly));
+    uint len = list_len[c], touching = 0;
+    for (uint e = start[k]; e < start[k + 1]; e++) {
+        uint j = cell_of[partners[e]];
+        int dx = abs((int)(j % lx) - cx), dy = abs((int)((j / lx) % ly) - cy);
+        int dz = abs((int)(j / (lx * ly)) - cz);
+        if (in_window(dx, dy, dz, window)) continue;
+        position_consider(pos, vel, c, j, p, v, cap, list, &len, &touching, overflow, P);
+    }
+    list_len[c] = len;
+    counts[id] += touching;
+}
+
+/* The uniform grid's 3^d cells around record i (records in cell order). */
+__kernel void ngrid_position_list_cells(__global const float4 *pos, __global const float4 *vel,
+                                        __global uint *list, __global uint *list_len,
+                                        __global uint *counts, __global uint *overflow, uint cap,
+                                        __global const uint *cell_first, uint records,
+                                        ngrid_grid G, ngrid_physics P) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    float4 p = pos[i];
+    uint id = record_id(p), len = 0, touching = 0;
+    if (id < P.particle_count) {
+        float4 v = vel[i];
+        int x0, x1, y0, y1, z0, z1;
+        cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
+        for (int z = z0; z <= z1; z++)
+            for (int y = y0; y <= y1; y++) {
+                uint row = grid_index((int4)(0, y, z, 0), G);
+                uint end = cell_first[row + (uint)x1 + 1u];
+                for (uint j = cell_first[row + (uint)x0]; j < end; j++)
+                    if (j != i)
+                        position_consider(pos, vel, i, j, p, v, cap, list, &len, &touching,
+                                          overflow, P);
+            }
+        counts[id] = touching;
+    }
+    list_len[i] = len;
+}
+
+/* Brute force: every other record. */
+__kernel void ngrid_position_list_all(__global const float4 *pos, __global const float4 *vel,
+                                      __global uint *list, __global uint *list_len,
+                                      __global uint *counts, __global uint *overflow, uint cap,
+                                      uint records, ngrid_physics P) {
+    uint i = get_global_id(0);
+    if (i >= records) return;
+    float4 p = pos[i];
+    uint id = record_id(p), len = 0, touching = 0;
+    if (id < P.particle_count) {
+        float4 v = vel[i];
+        for (uint j = 0; j < records; j++)
+            if (j != i)
+                position_consider(pos, vel, i, j, p, v, cap, list, &len, &touching, overflow, P);
+        counts[id] = touching;
+    }
+    list_len[i] = len;
+}
+
+/* Predicted positions from velocities and the external forces; the
+ * predicted velocity replaces vel (finalize's wall bounce reads it), and
+ * the lambdas of the record's list start at 0. */
+__kernel void ngrid_position_predict(__global const float4 *pos, __global float4 *vel,
+                                     __global float4 *pred, __global float *lambda,
+                                     __global const uint *list_len, uint cap, uint cells,
+                                     ngrid_physics P) {
+    uint c = get_global_id(0);
+    if (c >= cells) return;
+    float4 p = pos[c];
+    if (record_id(p) >= P.particle_count) {
+        pred[c] = p;
+        return;
+    }
+    float4 v = dims_mask(vel[c]);
+    if (HAS_GRAVITY(P)) {
+        float4 g = (float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f);
+        v += dims_mask(g) * P.time_step;
+    }
+    if (HAS_GLOBAL_DAMPING(P)) v *= P.global_damping;
+    if (HAS_MAX_SPEED(P)) {
+        float speed = sqrt(dot_dims(v, v));
+        if (speed > P.max_speed) v *= P.max_speed / speed;
+    }
+    float4 x = p + dims_mask(v) * P.time_step;
+    x.w = p.w;
+    pred[c] = x;
+    vel[c] = v;
+    for (uint k = 0; k < list_len[c]; k++)
+        lambda[(size_t)c * cap + k] = 0.0f;
+}
+
+/* The contact normal and separation of a listed pair at predicted
+ * positions (rel = qB - pA): along rel, unless the pair has passed through
+ * each other since the step began (rel against rel0, their relative
+ * position then): then along rel0, so that it is pushed back, not through. */
+inline float position_separation(float4 rel, float4 rel0, uint id_a, uint id_b, float4 *n,
+                                 ngrid_physics P) {
+    if (SHAPE(P) == SHAPE_BOX) {
+        float dist;
+        float4 rel_n = dot_dims(rel, rel0) > 0.0f ? rel : rel0;
+        /* Boxes: the axis of least overlap of the (unflipped) offset. */
+        shape_contact(rel_n, INFINITY, id_a, id_b, n, &dist, P);
+        return dot_dims(rel, *n);
+    }
+    float d2 = dot_dims(rel, rel);
+    if (dot_dims(rel, rel0) > 0.0f && d2 > 0.0f) {
+        float d = sqrt(d2);
+        *n = rel / d;
+        return d;
+    }
+    float r2 = dot_dims(rel0, rel0);
+    *n = r2 > 0.0f ? rel0 / sqrt(r2) : coincident_direction(id_a, id_b);
+    return dot_dims(rel, *n);
+}
+
+/* The collider and the walls as constraints: projected onto the surface. */
+inline float4 position_bounds(float4 x, uint id, ngrid_physics P) {
+    if (HAS_COLLIDER(P)) {
+        float4 centre = (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f);
+        float4 out = dims_mask(x - centre);
+        float reach = P.radius + P.collider[3], d2 = dot_dims(out, out);
+        if (d2 < reach * reach) {
+            float4 n = d2 > 0.0f ? out / sqrt(d2) : coincident_direction(id, 0xFFFFFFFFu);
+            float w = x.w;
+            x = centre + n * reach;
+            x.w = w;
+        }
+    }
+    if (HAS_WALLS(P)) {
+        float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
+        /* fmin/fmax also pull a non-finite coordinate back onto a wall. */
+        x.x = fmax(fmin(x.x, hi), lo);
+        x.y = fmax(fmin(x.y, hi), lo);
+#if NG_DIMS == 3
+        x.z = fmax(fmin(x.z, hi), lo);
+#endif
+    }
+    return x;
+}
+
+/* One Jacobi iteration: pred_in -> pred_out. compliance_dt2 is alpha / dt^2;
+ * omega the relaxation of the averaged correction. */
+__kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *pred_in,
+                                     __global float4 *pred_out, __global const uint *list,
+                                     __global const uint *list_len, __global float *lambda,
+                                     uint cap, uint cells, float compliance_dt2, float omega,
+                                     ngrid_physics P) {
+    uint c = get_global_id(0);
+    if (c >= cells) return;
+    float4 x = pred_in[c];
+    uint id = record_id(x);
+    if (id >= P.particle_count) {
+        pred_out[c] = x;
+        return;
+    }
+    float4 x0 = pos[c], correction = (float4)(0.0f);
+    float contact = 2.0f * P.radius;
+    uint active = 0, len = list_len[c];
+    for (uint k = 0; k < len; k++) {
+        size_t e = (size_t)c * cap + k;
+        uint j = list[e];
+        float4 q = pred_in[j];
+        float4 n;
+        float d = position_separation(dims_mask(q - x), dims_mask(pos[j] - x0), id, record_id(q),
+                                      &n, P);
+        float lam = lambda[e];
+        float violation = d - contact; /* C: < 0 overlapping */
+        if (violation >= 0.0f && lam == 0.0f) continue;
+        /* XPBD, unit masses: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~). */
+        float next = fmax(lam + (-violation - compliance_dt2 * lam) / (2.0f + compliance_dt2), 0.0f);
+        lambda[e] = next;
+        correction -= n * (next - lam);
+        active++;
+    }
+    if (active) x += dims_mask(correction) * (omega / (float)active);
+    pred_out[c] = position_bounds(x, id, P);
+}
+
+/* Velocities from the position change, friction and damping against the
+ * listed partners still touching, the walls' bounce; then the move. */
+__kernel void ngrid_position_finalize(__global float4 *pos, __global float4 *vel,
+                                      __global const float4 *pred, __global const uint *list,
+                                      __global const uint *list_len, __global uint *sort_flags,
+                                      uint cap, uint cells, ngrid_physics P) {
+    uint c = get_global_id(0);
+    if (c >= cells) return;
+    float4 x0 = pos[c];
+    uint id = record_id(x0);
+    if (id >= P.particle_count) return;
+    float inv_dt = 1.0f / P.time_step;
+    float4 x = pred[c], v_pred = vel[c];
+    float4 v = dims_mask(x - x0) * inv_dt;
+    float4 sum_rel = (float4)(0.0f), sum_tangential = (float4)(0.0f);
+    float contact = 2.0f * P.radius * 1.0001f;
+    uint len = list_len[c], touching = 0;
+    for (uint k = 0; k < len; k++) {
+        uint j = list[(size_t)c * cap + k];
+        float4 q = pred[j];
+        float4 rel = dims_mask(q - x), n;
+        float dist;
+        if (!shape_contact(rel, contact, id, record_id(q), &n, &dist, P)) continue;
+        float4 rel_vel = dims_mask(q - pos[j]) * inv_dt - v;
+        sum_rel += rel_vel;
+        sum_tangential += rel_vel - dot_dims(rel_vel, n) * n;
+        touching++;
+    }
+    /* As the explicit terms (DAMPING on the relative velocity, SHEAR on its
+     * tangential part, times dt), half to each particle of the pair; each
+     * contact removes at most its share of the relative motion, so they
+     * never reverse it however many contacts there are. */
+    if (touching) {
+        float share = 1.0f / (float)touching;
+        if (HAS_DAMPING(P)) v += sum_rel * (0.5f * fmin(P.damping * P.time_step, share));
+        if (HAS_SHEAR(P)) v += sum_tangential * (0.5f * fmin(P.shear * P.time_step, share));
+    }
+    if (HAS_WALLS(P)) {
+        float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
+        if (x.x >= hi && v_pred.x > 0.0f) v.x = v_pred.x * P.boundary_damping;
+        if (x.x <= lo && v_pred.x < 0.0f) v.x = v_pred.x * P.boundary_damping;
+        if (x.y >= hi && v_pred.y > 0.0f) v.y = v_pred.y * P.boundary_damping;
+        if (x.y <= lo && v_pred.y < 0.0f) v.y = v_pred.y * P.boundary_damping;
+#if NG_DIMS == 3
+        if (x.z >= hi && v_pred.z > 0.0f) v.z = v_pred.z * P.boundary_damping;
+        if (x.z <= lo && v_pred.z < 0.0f) v.z = v_pred.z * P.boundary_damping;
+#endif
+    }
+    if (TRACKS_MOTION(P)) {
+        int changed = x.x != x0.x || x.y != x0.y;
+#if NG_DIMS == 3
+        changed = changed || x.z != x0.z;
+#endif
+        if (changed && !sort_flags[2]) sort_flags[2] = 1u;
+    }
+    x.w = as_float(id);
+    v.w = 0.0f;
+    pos[c] = x;
+    vel[c] = v;
+}

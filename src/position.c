@@ -1,0 +1,151 @@
+/* NGRID_INTEGRATOR_POSITION: the method lists each record's partners once
+ * per step (its search in list mode), then predict, K Jacobi iterations
+ * over the records (predicted positions ping-pong between two buffers) and
+ * finalize (cl/position.cl). Records keep the method's order for the whole
+ * step, so the listed record indices stay valid. */
+#include "method.h"
+
+/* Partners a record lists: 3D spheres touch at most 12 others, 2D discs 6;
+ * the rest is the margin's room (POSITION_MARGIN in cl/position.cl). */
+#define LIST_CAP_3D 32u
+#define LIST_CAP_2D 16u
+/* Relaxation of the averaged Jacobi correction (Macklin et al. 2014 use
+ * 1..2): measured in README, "Integrators". */
+#define POSITION_OMEGA 1.8f
+
+void ngridi_position_release(ngrid_sim *sim) {
+    ngridi_position *ps = &sim->position;
+    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1], &ps->list,
+                           &ps->list_len, &ps->lambda, &ps->overflow};
+    ngridi_buffers_release(all, sizeof all / sizeof all[0]);
+    ps->cap = 0;
+}
+
+static int reserve(ngrid_sim *sim) {
+    ngrid_context *ctx = sim->ctx;
+    ngridi_position *ps = &sim->position;
+    if (ps->overflow) return NGRID_OK;
+    uint32_t cap = sim->dims == 3 ? LIST_CAP_3D : LIST_CAP_2D;
+    size_t records = sim->cell_capacity;
+    size_t need = records * (2 * 4 * sizeof(cl_float) + (2 * (size_t)cap + 1) * sizeof(cl_uint));
+    NGRIDI_FAIL_IF(ctx, need > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
+                   "the position solver needs %zu more bytes of device memory", need);
+    int status = NGRID_OK;
+    for (int i = 0; i < 2 && status == NGRID_OK; i++)
+        status = ngridi_buffer_reserve(ctx, &ps->pred[i], records * 4 * sizeof(cl_float));
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &ps->list, records * cap * sizeof(cl_uint));
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &ps->lambda, records * cap * sizeof(cl_float));
+    if (status == NGRID_OK)
+        status = ngridi_buffer_reserve(ctx, &ps->list_len, records * sizeof(cl_uint));
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &ps->overflow, sizeof(cl_uint));
+    if (status == NGRID_OK) {
+        cl_uint zero = 0;
+        NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, ps->overflow, &zero, sizeof zero, 0,
+                                           sizeof zero, 0, NULL, NULL));
+        ps->cap = cap;
+    }
+    if (status != NGRID_OK) ngridi_position_release(sim);
+    return status;
+}
+
+int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel k, cl_uint *arg) {
+    ngridi_position *ps = &sim->position;
+    cl_uint cap = ps->cap;
+    cl_int err = clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &st->counts);
+    err |= clSetKernelArg(k, (*arg)++, sizeof(cl_mem), &ps->overflow);
+    err |= clSetKernelArg(k, (*arg)++, sizeof cap, &cap);
+    NGRIDI_CL(sim->ctx, err);
+    return NGRID_OK;
+}
+
+static int predict(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys) {
+    ngridi_position *ps = &sim->position;
+    cl_kernel k = sim->kernels->position_predict;
+    cl_uint cells = sim->cells, cap = ps->cap;
+    cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[0]);
+    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->lambda);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 5, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 6, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 7, sizeof *phys, phys);
+    NGRIDI_CL(sim->ctx, err);
+    return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+}
+
+/* Iterates from pred[0]; returns the buffer holding the result. */
+static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int *result) {
+    ngridi_position *ps = &sim->position;
+    cl_kernel k = sim->kernels->position_iterate;
+    cl_uint cells = sim->cells, cap = ps->cap;
+    double dt = sim->fparam[NGRID_PARAM_TIME_STEP - 200];
+    cl_float compliance = (cl_float)(sim->fparam[NGRID_PARAM_COMPLIANCE - 200] / (dt * dt));
+    cl_float omega = POSITION_OMEGA;
+    int64_t iterations = sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100];
+    cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->lambda);
+    err |= clSetKernelArg(k, 6, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 7, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 8, sizeof compliance, &compliance);
+    err |= clSetKernelArg(k, 9, sizeof omega, &omega);
+    err |= clSetKernelArg(k, 10, sizeof *phys, phys);
+    NGRIDI_CL(sim->ctx, err);
+    int in = 0;
+    for (int64_t i = 0; i < iterations; i++) {
+        NGRIDI_CL(sim->ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &ps->pred[in]));
+        NGRIDI_CL(sim->ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[1 - in]));
+        int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+        if (status != NGRID_OK) return status;
+        in = 1 - in;
+    }
+    *result = in;
+    return NGRID_OK;
+}
+
+static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int result) {
+    ngridi_position *ps = &sim->position;
+    cl_kernel k = sim->kernels->position_finalize;
+    cl_uint cells = sim->cells, cap = ps->cap;
+    cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[result]);
+    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &st->sort_flags);
+    err |= clSetKernelArg(k, 6, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 7, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 8, sizeof *phys, phys);
+    NGRIDI_CL(sim->ctx, err);
+    return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+}
+
+int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
+    int status = reserve(sim);
+    if (status == NGRID_OK) status = ngridi_method_list(sim, st, method);
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    int result = 0;
+    if (status == NGRID_OK) status = predict(sim, st, &phys);
+    if (status == NGRID_OK) status = iterate(sim, st, &phys, &result);
+    if (status == NGRID_OK) status = finalize(sim, st, &phys, result);
+    return status;
+}
+
+int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped) {
+    *dropped = 0;
+    if (!sim->position.overflow) return NGRID_OK;
+    cl_uint value = 0;
+    NGRIDI_CL(sim->ctx, clEnqueueReadBuffer(sim->ctx->queue, sim->position.overflow, CL_TRUE, 0,
+                                            sizeof value, &value, 0, NULL, NULL));
+    *dropped = value;
+    return NGRID_OK;
+}
