@@ -16,7 +16,8 @@
  *    Each record writes only its own position and lambdas: no atomics.
  * 4. Finalize: v = (x* - x) / dt, friction and damping at velocity level
  *    from SHEAR and DAMPING (physical units), wall bounce (BOUNDARY_DAMPING),
- *    and the record moves to x*.
+ *    and the record moves to x*, written to the state's other pair of
+ *    buffers (the partners' start positions are read meanwhile).
  *
  * Needs cl/hash.cl (ngrid_grid, cell_block) and cl/ngrid_gather.cl
  * (in_window) before it. */
@@ -275,13 +276,16 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         correction -= n * (next - lam);
         active++;
     }
-    if (active) x += dims_mask(correction) * (omega / (float)active);
+    /* Averaged and over-relaxed, never beyond the full correction: a lone
+     * contact is solved exactly. */
+    if (active) x += dims_mask(correction) * fmin(omega / (float)active, 1.0f);
     pred_out[c] = position_bounds(x, id, P);
 }
 
 /* Velocities from the position change, friction and damping against the
  * listed partners still touching, the walls' bounce; then the move. */
-__kernel void ngrid_position_finalize(__global float4 *pos, __global float4 *vel,
+__kernel void ngrid_position_finalize(__global const float4 *pos, __global const float4 *vel,
+                                      __global float4 *pos_out, __global float4 *vel_out,
                                       __global const float4 *pred, __global const uint *list,
                                       __global const uint *list_len, __global uint *sort_flags,
                                       uint cap, uint cells, ngrid_physics P) {
@@ -289,7 +293,11 @@ __kernel void ngrid_position_finalize(__global float4 *pos, __global float4 *vel
     if (c >= cells) return;
     float4 x0 = pos[c];
     uint id = record_id(x0);
-    if (id >= P.particle_count) return;
+    if (id >= P.particle_count) {
+        pos_out[c] = x0;
+        vel_out[c] = vel[c];
+        return;
+    }
     float inv_dt = 1.0f / P.time_step;
     float4 x = pred[c], v_pred = vel[c];
     float4 v = dims_mask(x - x0) * inv_dt;
@@ -336,6 +344,6 @@ __kernel void ngrid_position_finalize(__global float4 *pos, __global float4 *vel
     }
     x.w = as_float(id);
     v.w = 0.0f;
-    pos[c] = x;
-    vel[c] = v;
+    pos_out[c] = x;
+    vel_out[c] = v;
 }

@@ -80,15 +80,16 @@ static int predict(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys)
     return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
 }
 
-/* Iterates from pred[0]; returns the buffer holding the result. */
-static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int *result) {
+/* `iterations` Jacobi iterations from pred[0]; *result: the buffer holding
+ * their result. */
+static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys,
+                   int64_t iterations, int *result) {
     ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_iterate;
     cl_uint cells = sim->cells, cap = ps->cap;
-    double dt = sim->fparam[NGRID_PARAM_TIME_STEP - 200];
+    double dt = phys->time_step;
     cl_float compliance = (cl_float)(sim->fparam[NGRID_PARAM_COMPLIANCE - 200] / (dt * dt));
     cl_float omega = POSITION_OMEGA;
-    int64_t iterations = sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100];
     cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->list);
     err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
@@ -111,21 +112,28 @@ static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys,
     return NGRID_OK;
 }
 
+/* Into st's other pair of record buffers, which then holds the records:
+ * the partners' start positions stay readable while every record moves. */
 static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int result) {
     ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_finalize;
     cl_uint cells = sim->cells, cap = ps->cap;
+    int out = 1 - st->cur;
     cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
-    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[result]);
-    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->list);
-    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
-    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &st->sort_flags);
-    err |= clSetKernelArg(k, 6, sizeof cap, &cap);
-    err |= clSetKernelArg(k, 7, sizeof cells, &cells);
-    err |= clSetKernelArg(k, 8, sizeof *phys, phys);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &st->pos[out]);
+    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &st->vel[out]);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->pred[result]);
+    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, 6, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &st->sort_flags);
+    err |= clSetKernelArg(k, 8, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 9, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 10, sizeof *phys, phys);
     NGRIDI_CL(sim->ctx, err);
-    return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+    int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
+    if (status == NGRID_OK) st->cur = out;
+    return status;
 }
 
 int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
@@ -135,7 +143,8 @@ int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
     ngridi_physics_from_sim(sim, &phys);
     int result = 0;
     if (status == NGRID_OK) status = predict(sim, st, &phys);
-    if (status == NGRID_OK) status = iterate(sim, st, &phys, &result);
+    if (status == NGRID_OK)
+        status = iterate(sim, st, &phys, sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100], &result);
     if (status == NGRID_OK) status = finalize(sim, st, &phys, result);
     return status;
 }

@@ -34,6 +34,7 @@ ngrid_add_suite(test_skip ngrid_internal skip test_lattice.c)
 ngrid_add_suite(test_stability ngrid_internal stability test_lattice.c)
 ngrid_add_suite(test_shape ngrid_internal shape test_lattice.c)
 ngrid_add_suite(test_window ngrid_internal window test_lattice.c)
+ngrid_add_suite(test_position ngrid_internal position)
 
 # ---- FFI, ABI, install and threads (issue 7) -------------------------------
 # Labels ffi, python, pip, abi, install, threads. The Python and ABI tests

@@ -52,7 +52,8 @@ static const struct name_value sort_names[] = {{"full", NGRID_SORT_FULL},
 static const struct name_value integrator_names[] = {
     {"euler", NGRID_INTEGRATOR_EULER},
     {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-    {"verlet", NGRID_INTEGRATOR_VERLET}};
+    {"verlet", NGRID_INTEGRATOR_VERLET},
+    {"position", NGRID_INTEGRATOR_POSITION}};
 static const struct name_value lattice_names[] = {{"auto", NGRID_LATTICE_AUTO},
                                                   {"cubic", NGRID_LATTICE_CUBIC}};
 
@@ -527,8 +528,9 @@ void bench_print_help(void) {
         "                      run, warm-up included (default %d; stress: see below). Samples\n"
         "                      are taken between steps, outside the timed window\n"
         "  --seed N            scene seed (default 1)\n"
-        "  --integrator NAME   euler|symplectic|verlet (default euler, the paper's; stress:\n"
-        "                      all three unless given)\n"
+        "  --integrator NAME   euler|symplectic|verlet|position (default euler, the paper's;\n"
+        "                      stress: all four unless given; pareto: the others get rows\n"
+        "                      of their own on the defaults and the uniform grid)\n"
         "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
         "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
         "  -h, --help          this text\n"
@@ -648,7 +650,7 @@ void bench_print_help(void) {
            "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
            "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
            "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
-           "  SYMPLECTIC and VERLET the same physics in physical units, those values / 0.5\n"
+           "  SYMPLECTIC, VERLET and POSITION the same physics in physical units, those values / 0.5\n"
            "  (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep keeps that\n"
            "  physics at every dt: the physical integrators keep their values and EULER gets\n"
            "  them times dt, so all three integrate the same system.\n"
@@ -656,25 +658,26 @@ void bench_print_help(void) {
            DEFAULT_STRESS_PARTICLES, DEFAULT_LONG_STEPS, DEFAULT_SWEEP_STEPS,
            DEFAULT_STRESS_SAMPLE_EVERY);
     fputs(""
-          "    long_run        paper scene, --long-steps steps: penetration < 0.5 R and total\n"
-          "                    energy <= E_0 + 1% of |E_0| at every sample\n"
+          "    long_run        paper scene, --long-steps steps: penetration < 0.5 R (position:\n"
+          "                    < 0.1 R) and total energy <= E_0 + 1% of |E_0| at every sample\n"
           "    dt_sweep        paper scene, dt = 0.125 * sqrt(2)^k up to 4, ascending, until\n"
           "                    the first unstable one, then 3 geometric bisections between the\n"
           "                    last stable and the first unstable dt (to ~4%); stable:\n"
           "                    --sweep-steps steps, penetration < 1 R; time_step = the largest\n"
-          "                    stable dt; pass when that is >= 0.5, the default; detail lists\n"
-          "                    the series\n"
+          "                    stable dt; pass when that is >= 0.5, the default (position: and\n"
+          "                    >= 2x euler's); detail lists the series\n"
           "    coincident      1,024 particles at the box centre, gravity off (so that it judges\n"
           "                    the separation, not a pile's weight), 1,000 steps: separated\n"
           "                    (penetration < 1 R) at some sample within them\n"
           "    compression     paper scene with R set so its lattice just fills the final box;\n"
           "                    the box closes linearly to half its width over 2,000 steps\n"
           "    injection       random scene at 5 x 2R/dt, even ids toward their nearest wall,\n"
-          "                    odd ids toward the centre, 1,000 steps\n"
+          "                    odd ids toward the centre, 1,000 steps (position: penetration\n"
+          "                    < 0.25 R)\n"
           "    dam_incremental the dam on ng with the incremental sort beside the full sort,\n"
           "                    1,000 steps: recall within 0.005 of the full sort's at every\n"
           "                    sample; when it falls behind, detail says how many passes\n"
-          "                    (doubling, up to 16) keep up\n"
+          "                    (doubling, up to 16) keep up (position: penetration < 0.25 R)\n"
           "    nan_state       NaN/+Inf in pos, -Inf/NaN in vel: each write_state rejected with\n"
           "                    INVALID_ARG, read_state bitwise unchanged, and 10 steps later\n"
           "                    equal to a sim that got no bad write\n"

@@ -1,14 +1,19 @@
 /* ngrid-bench pareto: step time against run-long error at one particle
  * count, over the neighborhood grid's radius and sort schedule at a fixed
  * radius, the library's own defaults (its adaptive radius), and the exact
- * uniform grid as the reference row. */
+ * uniform grid as the reference row; then both of the last under each
+ * other integrator (NGRID_INTEGRATOR_POSITION's cost beside its error). */
 #include "bench.h"
 
 #include <stdio.h>
 
 #define PARETO_MIN_RADIUS 1
 #define PARETO_MAX_RADIUS 6
-#define PARETO_ROWS (2 + 3 * (PARETO_MAX_RADIUS - PARETO_MIN_RADIUS + 1))
+/* The integrators the last rows compare (each one the options did not pick). */
+static const int pareto_integrators[] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
+                                         NGRID_INTEGRATOR_VERLET, NGRID_INTEGRATOR_POSITION};
+#define PARETO_INTEGRATORS ((int)(sizeof pareto_integrators / sizeof pareto_integrators[0]))
+#define PARETO_ROWS (2 + 3 * (PARETO_MAX_RADIUS - PARETO_MIN_RADIUS + 1) + 2 * PARETO_INTEGRATORS)
 
 static const char pareto_extra_columns[] = ",energy_drift,max_penetration";
 
@@ -36,6 +41,17 @@ static int pareto_configs(const bench_options *opt, bench_config *cfgs) {
     cfgs[n] = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
     cfgs[n].lattice = 0;
     n++;
+    /* The other integrators beside it, on the library's setting and on the
+     * exact reference: their cost against their penetration (the contact
+     * parameters as given, as --integrator does). */
+    for (k = 0; k < PARETO_INTEGRATORS; k++) {
+        if (pareto_integrators[k] == opt->integrator) continue;
+        cfgs[n] = bench_config_from_options(opt, NGRID_METHOD_NEIGHBORHOOD_GRID, opt->particles);
+        cfgs[n].lattice = 0;
+        cfgs[n++].integrator = pareto_integrators[k];
+        cfgs[n] = bench_config_from_options(opt, NGRID_METHOD_UNIFORM_GRID, opt->particles);
+        cfgs[n++].integrator = pareto_integrators[k];
+    }
     for (k = 0; k < n; k++)
         cfgs[k].energy = 1;
     return n;

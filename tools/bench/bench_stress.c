@@ -21,6 +21,12 @@ const char *const stress_scenario_names[SC_COUNT] = {
 #define LONG_ENERGY_RISE 0.01    /* of |E0| */
 #define STABLE_MAX_PENETRATION 1.0
 #define DAM_RECALL_TOLERANCE 0.005
+/* NGRID_INTEGRATOR_POSITION's targets (issue 20): it never lets particles
+ * pass through, so its penetration is judged where the explicit ones' is
+ * not, and its stable dt against EULER's. */
+#define POSITION_LONG_MAX_PENETRATION 0.1 /* R */
+#define POSITION_FAST_MAX_PENETRATION 0.25 /* R, the dam and the injection */
+#define POSITION_DT_OVER_EULER 2.0
 
 /* The time-step sweep: dt = DT_FIRST * DT_RATIO^k, ascending, until the
  * first unstable dt or DT_LAST. */
@@ -527,7 +533,9 @@ static void long_run(struct stress *st, int integrator, int dims) {
     const int steps = st->opt->long_steps;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_PAPER, n);
     struct stress_setup su;
-    struct criteria c = {LONG_MAX_PENETRATION, 1, 0};
+    struct criteria c = {integrator == NGRID_INTEGRATOR_POSITION ? POSITION_LONG_MAX_PENETRATION
+                                                                 : LONG_MAX_PENETRATION,
+                         1, 0};
     struct watch w;
     struct stress_row r;
     char label[96];
@@ -543,7 +551,7 @@ static void long_run(struct stress *st, int integrator, int dims) {
              "%s%spaper scene; max penetration %.3g R at step %d (limit < %g R); energy max "
              "%+.3g%% of |E0| at step %d (limit +%g%%), end %+.3g%%; sampled every %d steps",
              w.failed ? w.reason : "", w.failed ? "; " : "", w.max_penetration,
-             w.max_penetration_step, LONG_MAX_PENETRATION,
+             w.max_penetration_step, c.max_penetration,
              100.0 * relative_change(w.first.energy, w.max_energy), w.max_energy_step,
              100.0 * LONG_ENERGY_RISE, 100.0 * r.drift, st->opt->sample_every);
     stress_row_done(st, &r);
@@ -639,8 +647,11 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
     if (best > 0) row_from_watch(&r, &best_w); /* the metrics of the largest stable dt */
     r.steps = st->opt->sweep_steps;
     r.time_step = best;
-    /* Stable at the library's default time step at least. */
+    /* Stable at the library's default time step at least; POSITION at
+     * POSITION_DT_OVER_EULER x EULER's too. */
     r.pass = best >= 0.5;
+    if (integrator == NGRID_INTEGRATOR_POSITION && st->euler_dt[dims] > 0)
+        r.pass = r.pass && best >= POSITION_DT_OVER_EULER * st->euler_dt[dims];
     if (integrator == NGRID_INTEGRATOR_EULER) st->euler_dt[dims] = best;
     used = (size_t)snprintf(r.detail, sizeof(r.detail),
                             "largest stable dt %.4g (stable: %d steps, 0 non-finite, 0 escaped, "
@@ -660,8 +671,9 @@ static void dt_sweep(struct stress *st, int integrator, int dims) {
                                  first_stopped ? ", stopped at its first failure" : "",
                                  first_w.max_penetration);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
-        snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
-                 best / st->euler_dt[dims]);
+        snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's%s",
+                 best / st->euler_dt[dims],
+                 integrator == NGRID_INTEGRATOR_POSITION ? " (target >= 2x)" : "");
     stress_row_done(st, &r);
 }
 
@@ -773,7 +785,9 @@ static void injection(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_RANDOM, n);
     struct stress_setup su;
-    struct criteria c = {0.0, 0, 0};
+    struct criteria c = {integrator == NGRID_INTEGRATOR_POSITION ? POSITION_FAST_MAX_PENETRATION
+                                                                 : 0.0,
+                         0, 0};
     struct watch w;
     struct stress_row r;
     char label[96];
@@ -789,10 +803,11 @@ static void injection(struct stress *st, int integrator, int dims) {
     snprintf(r.detail, sizeof(r.detail),
              "%s%srandom scene at speed %g x 2R/dt = %.4g: even ids toward their nearest wall, "
              "odd ids toward the centre; criteria 0 non-finite, 0 escaped; max penetration "
-             "%.3g R at step %d (not judged)",
+             "%.3g R at step %d (%s)",
              w.failed ? w.reason : "", w.failed ? "; " : "", INJECTION_SPEED,
              INJECTION_SPEED * 2.0 * su.radius_used / su.dt, w.max_penetration,
-             w.max_penetration_step);
+             w.max_penetration_step,
+             c.max_penetration > 0 ? "limit < 0.25 R" : "not judged");
     stress_row_done(st, &r);
 }
 
@@ -809,7 +824,8 @@ static int record_recall(ngrid_sim *sim, int sample, void *user, char *what, siz
 static int dam_sorted(struct stress *st, int integrator, int dims, int sort, int passes,
                       const char *label, double *recall, struct watch *w, bench_config *cfg_out) {
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_DAM, st->opt->particles);
-    const struct criteria c = {0.0, 0, 0};
+    const struct criteria c = {
+        integrator == NGRID_INTEGRATOR_POSITION ? POSITION_FAST_MAX_PENETRATION : 0.0, 0, 0};
     const struct run_hooks hooks = {NULL, record_recall, recall};
     struct stress_setup su;
     cfg.method = NGRID_METHOD_NEIGHBORHOOD_GRID;
@@ -892,13 +908,14 @@ static void dam(struct stress *st, int integrator, int dims) {
     snprintf(r.detail, sizeof(r.detail),
              "%s%s%sdam collapse, incremental sort (passes %d) beside the full sort; criteria 0 "
              "non-finite, 0 escaped, recall within %g of the full sort's at every sample: worst "
-             "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (not "
-             "judged: missed contacts)",
+             "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (%s)",
              w.failed ? w.reason : "", w.failed ? "; " : "",
              full_w.failed ? "the full sort's run failed too; " : "", st->opt->passes,
              DAM_RECALL_TOLERANCE, inc[worst], full[worst], inc[worst] - full[worst],
              worst * st->opt->sample_every < DAM_STEPS ? worst * st->opt->sample_every : DAM_STEPS,
-             inc[used - 1], full[used - 1], enough, w.max_penetration);
+             inc[used - 1], full[used - 1], enough, w.max_penetration,
+             integrator == NGRID_INTEGRATOR_POSITION ? "limit < 0.25 R"
+                                                     : "not judged: missed contacts");
     stress_row_done(st, &r);
 done:
     free(full);
@@ -934,8 +951,9 @@ static int parse_scenarios(const char *text) {
 }
 
 int bench_stress_main(const bench_options *opt) {
-    static const int integrators[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
-                                       NGRID_INTEGRATOR_VERLET};
+    static const int integrators[] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
+                                      NGRID_INTEGRATOR_VERLET, NGRID_INTEGRATOR_POSITION};
+    const int integrator_count = (int)(sizeof integrators / sizeof integrators[0]);
     struct stress st;
     int mask = parse_scenarios(opt->scenarios), dims_list[2], dims_count = 0, sc, d, i, code;
     int rows = 0;
@@ -953,7 +971,8 @@ int bench_stress_main(const bench_options *opt) {
     for (sc = 0; sc < SC_COUNT; sc++) {
         int per_integrator = sc != SC_NAN_STATE && sc != SC_PARAM_BOUNDS;
         if (mask & (1 << sc))
-            rows += dims_count * (per_integrator ? (opt->integrator_given ? 1 : 3) : 1);
+            rows += dims_count *
+                    (per_integrator ? (opt->integrator_given ? 1 : integrator_count) : 1);
     }
     if (bench_session_open(&st.s, opt) != 0) return 1;
     bench_progress_begin(&st.s.progress, opt->quiet, rows, (double)rows * opt->particles);
@@ -970,7 +989,7 @@ int bench_stress_main(const bench_options *opt) {
                 stress_param_bounds(&st, dims);
                 continue;
             }
-            for (i = 0; i < 3; i++) {
+            for (i = 0; i < integrator_count; i++) {
                 const int integ = opt->integrator_given ? opt->integrator : integrators[i];
                 if (opt->integrator_given && i > 0) break;
                 switch (sc) {

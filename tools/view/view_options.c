@@ -25,7 +25,8 @@ static const struct name_value scene_names[] = {{"paper", NGRID_SCENE_PAPER},
 static const struct name_value integrator_names[] = {
     {"euler", NGRID_INTEGRATOR_EULER},
     {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-    {"verlet", NGRID_INTEGRATOR_VERLET}};
+    {"verlet", NGRID_INTEGRATOR_VERLET},
+    {"position", NGRID_INTEGRATOR_POSITION}};
 static const struct name_value color_names[] = {{"speed", VIEW_COLOR_SPEED},
                                                 {"contacts", VIEW_COLOR_CONTACTS}};
 

@@ -215,13 +215,14 @@ static int convert_contact_params(view_sim *vs, int from, int to) {
 }
 
 void view_sim_cycle_integrator(view_sim *vs) {
-    static const int order[3] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
-                                 NGRID_INTEGRATOR_VERLET};
+    static const int order[] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPLECTIC_EULER,
+                                NGRID_INTEGRATOR_VERLET, NGRID_INTEGRATOR_POSITION};
+    const int count = (int)(sizeof order / sizeof order[0]);
     int at = 0;
-    for (int i = 0; i < 3; i++)
+    for (int i = 0; i < count; i++)
         if (order[i] == vs->integrator) at = i;
-    for (int k = 1; k < 3; k++) {
-        int next = order[(at + k) % 3];
+    for (int k = 1; k < count; k++) {
+        int next = order[(at + k) % count];
         int status = ngrid_sim_set_param_i(vs->sim, NGRID_PARAM_INTEGRATOR, next);
         if (status == NGRID_OK) {
             int previous = vs->integrator;

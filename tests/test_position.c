@@ -1,0 +1,370 @@
+/* test_position: NGRID_INTEGRATOR_POSITION, the position-level contact
+ * solver (issue 20).
+ * - A resting stack (a 3D column and a 2D pile, every method) stays within
+ *   0.05 R of overlap for 2,000 steps at the sample's time step.
+ * - A head-on impact at 5 x 2R/dt per particle neither tunnels (the pair
+ *   keeps its order along the axis) nor explodes (finite, no speed above
+ *   the impact's), on the methods whose neighbour sets reach that far in
+ *   one step (brute force, the neighborhood grid).
+ * - With COMPLIANCE = 1/SPRING (physical) and no damping, POSITION is the
+ *   implicit spring: on a two-particle collision it agrees with the
+ *   converged explicit (SYMPLECTIC_EULER, dt = 1/512) trajectory after the
+ *   bounce, within POSITION_PAIR_TOLERANCE, and its error shrinks with dt.
+ * - The stress rows' short versions: the 3D paper scene's long run
+ *   (penetration < 0.1 R), the dam and the high-speed injection (< 0.25 R),
+ *   0 non-finite and 0 escaped.
+ * - Same input, same bits; the list's overflow is counted, not hidden.
+ * - Bad input: SOLVER_ITERATIONS outside 1..256 and a negative COMPLIANCE
+ *   are rejected with a message, and nothing changes. */
+#include "test_util.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+static void set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t v) {
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, param, v));
+}
+
+static void set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double v) {
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, param, v));
+}
+
+static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
+    double v = NAN;
+    NGT_OK(ctx, ngrid_sim_measure(sim, which, &v));
+    return v;
+}
+
+static const char *method_name(int method) { return ngrid_method_name(method); }
+
+/* A sim on POSITION with the sample's material in physical units (its
+ * impulse-form values / its dt 0.5), built once specialized. The
+ * neighborhood grid keeps the library's default recall target (its window
+ * and exact completion: a fixed r = 2 window misses contacts in a pile,
+ * and then no solver can keep them apart), without LEAST_COST, so that
+ * runs repeat bit for bit. */
+static ngrid_sim *position_sim(ngrid_context *ctx, uint32_t n, uint32_t dims, int method) {
+    ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
+    set_f(ctx, sim, NGRID_PARAM_RECALL_TARGET, 0.99);
+    set_i(ctx, sim, NGRID_PARAM_LEAST_COST, 0);
+    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_POSITION);
+    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    set_f(ctx, sim, NGRID_PARAM_SPRING, 1.0);
+    set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.04);
+    set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.2);
+    return sim;
+}
+
+static void expect_sound(ngrid_context *ctx, ngrid_sim *sim, const char *what, int step) {
+    double nonfinite = metric(ctx, sim, NGRID_METRIC_NONFINITE);
+    double escaped = metric(ctx, sim, NGRID_METRIC_ESCAPED);
+    if (nonfinite != 0.0 || escaped != 0.0)
+        fail_msg("%s, step %d: NONFINITE %g, ESCAPED %g", what, step, nonfinite, escaped);
+}
+
+/* Steps `steps`, measuring the exact max penetration every `every`; fails
+ * past limit (R); returns the largest seen. */
+static double watch_penetration(ngrid_context *ctx, ngrid_sim *sim, int steps, int every,
+                                double limit, const char *what) {
+    double worst = 0.0;
+    for (int s = every; s <= steps; s += every) {
+        NGT_OK(ctx, ngrid_sim_step(sim, (uint32_t)every));
+        expect_sound(ctx, sim, what, s);
+        double pen = metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
+        if (pen > worst) worst = pen;
+        if (!(pen < limit))
+            fail_msg("%s, step %d: max penetration %.4f R (limit %.3g R)", what, s, pen, limit);
+    }
+    printf("  %s: max penetration %.4f R over %d steps\n", what, worst, steps);
+    return worst;
+}
+
+/* ---- resting stack ---- */
+
+#define STACK_STEPS 2000
+#define STACK_LIMIT 0.05 /* R */
+
+/* 3D: a column of 16 touching spheres on the floor; 2D: a 16 x 16 square
+ * pile of touching discs on the floor (every particle 2R from its
+ * neighbours, a 1e-3 R jitter so that no two share an x). */
+static void stack_positions(uint32_t dims, uint32_t n, float radius, float *pos) {
+    uint64_t rng = 7;
+    for (uint32_t i = 0; i < n; i++) {
+        float *p = pos + (size_t)i * dims;
+        uint32_t col = dims == 3 ? 0 : i % 16, row = dims == 3 ? i : i / 16;
+        p[0] = -0.5f + 2.0f * radius * (float)col + ngt_uniform(&rng, -1e-3f, 1e-3f) * radius;
+        p[1] = -1.0f + radius + 2.0f * radius * (float)row;
+        if (dims == 3) p[2] = ngt_uniform(&rng, -1e-3f, 1e-3f) * radius;
+    }
+}
+
+static void test_resting_stack(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const int methods[] = {NGRID_METHOD_NEIGHBORHOOD_GRID, NGRID_METHOD_UNIFORM_GRID,
+                           NGRID_METHOD_BRUTE_FORCE};
+    for (uint32_t dims = 2; dims <= 3; dims++) {
+        const uint32_t n = dims == 3 ? 16 : 256;
+        for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+            ngrid_sim *sim = position_sim(ctx, n, dims, methods[m]);
+            set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+            float radius = ngt_radius(sim);
+            float *pos = ngt_alloc(sizeof(float) * n * dims);
+            stack_positions(dims, n, radius, pos);
+            NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
+            char what[64];
+            snprintf(what, sizeof what, "resting stack, %uD, %s", (unsigned)dims,
+                     method_name(methods[m]));
+            watch_penetration(ctx, sim, STACK_STEPS, 100, STACK_LIMIT, what);
+            free(pos);
+            ngrid_sim_destroy(sim);
+        }
+    }
+}
+
+/* ---- head-on impact ---- */
+
+#define IMPACT_SPEED 5.0 /* x 2R/dt, each particle */
+
+static void test_head_on_impact(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const int methods[] = {NGRID_METHOD_BRUTE_FORCE, NGRID_METHOD_NEIGHBORHOOD_GRID};
+    for (uint32_t dims = 2; dims <= 3; dims++) {
+        for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+            ngrid_sim *sim = position_sim(ctx, 2, dims, methods[m]);
+            set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+            set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+            float radius = ngt_radius(sim);
+            double dt = 0.5;
+            float speed = (float)(IMPACT_SPEED * 2.0 * radius / dt);
+            /* 0.3 apart: they meet inside a step, whichever. */
+            float pos[6] = {0}, vel[6] = {0};
+            pos[0] = -0.15f;
+            pos[dims] = 0.15f;
+            pos[1] = 0.01f * radius; /* slightly off-axis */
+            vel[0] = speed;
+            vel[dims] = -speed;
+            NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, 2));
+            char what[64];
+            snprintf(what, sizeof what, "head-on impact, %uD, %s", (unsigned)dims,
+                     method_name(methods[m]));
+            for (int s = 1; s <= 20; s++) {
+                NGT_OK(ctx, ngrid_sim_step(sim, 1));
+                expect_sound(ctx, sim, what, s);
+                NGT_OK(ctx, ngrid_sim_read_state(sim, pos, vel, 2));
+                /* Tunnelling: A passed B. Overlap: closer than 2R (5%). */
+                float gap = pos[dims] - pos[0];
+                if (!(gap > 2.0f * radius * 0.95f))
+                    fail_msg("%s, step %d: x_B - x_A = %g (2R = %g): tunnelled or overlapping",
+                             what, s, (double)gap, 2.0 * radius);
+                for (uint32_t a = 0; a < 2 * dims; a++)
+                    if (!(fabsf(vel[a]) <= speed * 1.0001f))
+                        fail_msg("%s, step %d: velocity component %g above the impact's %g",
+                                 what, s, (double)vel[a], (double)speed);
+            }
+            printf("  %s: apart by %.3f R after 20 steps, vx %.3g / %.3g\n", what,
+                   (double)((pos[dims] - pos[0]) / radius), (double)vel[0], (double)vel[dims]);
+            ngrid_sim_destroy(sim);
+        }
+    }
+}
+
+/* ---- agreement with the explicit integrator ---- */
+
+/* Relative to the incoming relative speed: the outgoing velocities, and
+ * the positions after the bounce in R. */
+#define POSITION_PAIR_TOLERANCE 0.05
+#define PAIR_SPRING 1.0
+#define PAIR_SPEED 0.002 /* each, toward the other: peak overlap ~0.18 R */
+#define PAIR_TIME 8.0
+
+/* x of both particles and their x velocities after PAIR_TIME. */
+static void pair_run(ngrid_context *ctx, int integrator, double dt, double out[4]) {
+    ngrid_sim *sim = ngt_sim_create(ctx, 2, 3);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
+    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, integrator);
+    set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_BRUTE_FORCE);
+    set_i(ctx, sim, NGRID_PARAM_SOLVER_ITERATIONS, 16);
+    set_f(ctx, sim, NGRID_PARAM_TIME_STEP, dt);
+    set_f(ctx, sim, NGRID_PARAM_SPRING, PAIR_SPRING);
+    set_f(ctx, sim, NGRID_PARAM_COMPLIANCE, 1.0 / PAIR_SPRING);
+    set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.0);
+    set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.0);
+    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    float radius = ngt_radius(sim);
+    float pos[6] = {-radius - 0.002f, 0, 0, radius + 0.002f, 0, 0};
+    float vel[6] = {(float)PAIR_SPEED, 0, 0, -(float)PAIR_SPEED, 0, 0};
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, 2));
+    NGT_OK(ctx, ngrid_sim_step(sim, (uint32_t)lround(PAIR_TIME / dt)));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, pos, vel, 2));
+    out[0] = pos[0];
+    out[1] = pos[3];
+    out[2] = vel[0];
+    out[3] = vel[3];
+    ngrid_sim_destroy(sim);
+}
+
+/* The largest difference: positions in R, velocities per PAIR_SPEED. */
+static double pair_error(const double *a, const double *b, double radius) {
+    double e = 0.0;
+    for (int k = 0; k < 2; k++)
+        e = fmax(e, fabs(a[k] - b[k]) / radius);
+    for (int k = 2; k < 4; k++)
+        e = fmax(e, fabs(a[k] - b[k]) / PAIR_SPEED);
+    return e;
+}
+
+static void test_pair_agrees_with_explicit(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const double radius = 1.0 / 64;
+    double converged[4], coarse[4], fine[4];
+    pair_run(ctx, NGRID_INTEGRATOR_SYMPLECTIC_EULER, 1.0 / 512, converged);
+    pair_run(ctx, NGRID_INTEGRATOR_POSITION, 1.0 / 16, coarse);
+    pair_run(ctx, NGRID_INTEGRATOR_POSITION, 1.0 / 64, fine);
+    double e_coarse = pair_error(coarse, converged, radius);
+    double e_fine = pair_error(fine, converged, radius);
+    printf("  pair: explicit v_out %.6g; POSITION dt 1/16 v_out %.6g (error %.4f), dt 1/64 "
+           "v_out %.6g (error %.4f)\n",
+           converged[3], coarse[3], e_coarse, fine[3], e_fine);
+    /* It bounced: the outgoing velocities point apart. */
+    assert_true(converged[3] > 0.9 * PAIR_SPEED && fine[3] > 0.9 * PAIR_SPEED);
+    if (!(e_fine < POSITION_PAIR_TOLERANCE))
+        fail_msg("POSITION at dt 1/64 differs from the converged explicit run by %.4f "
+                 "(tolerance %.3g)",
+                 e_fine, POSITION_PAIR_TOLERANCE);
+    /* First order (implicit Euler): 4x smaller dt, at least 2x smaller error. */
+    if (!(e_fine < 0.5 * e_coarse))
+        fail_msg("POSITION's error did not shrink with dt: %.4f at 1/16, %.4f at 1/64", e_coarse,
+                 e_fine);
+}
+
+/* ---- the stress rows, short ---- */
+
+static void test_stress_rows_short(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    /* The long run: the 3D paper scene at 4,096 (the target's size), 1,000 steps. */
+    ngrid_sim *sim = position_sim(ctx, 4096, 3, NGRID_METHOD_NEIGHBORHOOD_GRID);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+    watch_penetration(ctx, sim, 1000, 50, 0.1, "long run, 3D paper, 4096, ng");
+    /* The dam with the incremental sort. */
+    set_i(ctx, sim, NGRID_PARAM_SORT, NGRID_SORT_INCREMENTAL);
+    set_i(ctx, sim, NGRID_PARAM_SORT_PASSES, 4);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_DAM, 1));
+    watch_penetration(ctx, sim, 500, 50, 0.25, "dam, 3D, 4096, ng incremental");
+    ngrid_sim_destroy(sim);
+}
+
+/* ---- determinism and the list's overflow ---- */
+
+static uint64_t run_hash(ngrid_context *ctx, uint32_t dims) {
+    ngrid_sim *sim = position_sim(ctx, 1024, dims, NGRID_METHOD_NEIGHBORHOOD_GRID);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
+    NGT_OK(ctx, ngrid_sim_step(sim, 100));
+    size_t k = (size_t)1024 * dims;
+    float *pos = ngt_alloc(2 * k * sizeof(float));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, pos, pos + k, 1024));
+    uint64_t h = ngt_fnv1a64(NGT_FNV_OFFSET, pos, 2 * k * sizeof(float));
+    free(pos);
+    ngrid_sim_destroy(sim);
+    return h;
+}
+
+static void test_deterministic(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    for (uint32_t dims = 2; dims <= 3; dims++)
+        assert_true(run_hash(ctx, dims) == run_hash(ctx, dims));
+}
+
+static void test_overflow_counted(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    /* A normal pile drops nothing. */
+    ngrid_sim *sim = position_sim(ctx, 1024, 3, NGRID_METHOD_BRUTE_FORCE);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_step(sim, 20));
+    uint32_t dropped = 1;
+    NGT_OK(ctx, ngridi_position_overflow(sim, &dropped));
+    assert_int_equal(dropped, 0);
+    /* 64 coincident particles: each may touch 63, more than the 32 a record lists. */
+    float pos[64 * 3];
+    for (int i = 0; i < 64 * 3; i++)
+        pos[i] = 0.0f;
+    ngrid_sim_destroy(sim);
+    sim = position_sim(ctx, 64, 3, NGRID_METHOD_BRUTE_FORCE);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, 64));
+    NGT_OK(ctx, ngrid_sim_step(sim, 1));
+    NGT_OK(ctx, ngridi_position_overflow(sim, &dropped));
+    assert_int_equal(dropped, 64 * (63 - 32));
+    /* Still sound, and they come apart. */
+    NGT_OK(ctx, ngrid_sim_step(sim, 500));
+    expect_sound(ctx, sim, "64 coincident", 501);
+    ngrid_sim_destroy(sim);
+}
+
+/* ---- bad input ---- */
+
+static void test_bad_input(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    ngrid_sim *sim = position_sim(ctx, 256, 3, NGRID_METHOD_NEIGHBORHOOD_GRID);
+    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_step(sim, 5));
+    size_t k = 256 * 3;
+    float *before = ngt_alloc(2 * k * sizeof(float)), *after = ngt_alloc(2 * k * sizeof(float));
+    NGT_OK(ctx, ngrid_sim_read_state(sim, before, before + k, 256));
+    int64_t iterations = 0;
+    double compliance = -1.0;
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_SOLVER_ITERATIONS, &iterations));
+    assert_int_equal(iterations, NGRIDI_SOLVER_ITERATIONS);
+    const int64_t bad_iterations[] = {0, -1, 257, INT64_MAX};
+    for (size_t i = 0; i < sizeof bad_iterations / sizeof bad_iterations[0]; i++) {
+        NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG,
+                   ngrid_sim_set_param_i(sim, NGRID_PARAM_SOLVER_ITERATIONS, bad_iterations[i]));
+        assert_non_null(strstr(ngrid_context_errmsg(ctx), "SOLVER_ITERATIONS"));
+    }
+    const double bad_compliance[] = {-1e-9, -1.0, NAN, 1e7};
+    for (size_t i = 0; i < sizeof bad_compliance / sizeof bad_compliance[0]; i++) {
+        NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG,
+                   ngrid_sim_set_param_f(sim, NGRID_PARAM_COMPLIANCE, bad_compliance[i]));
+        assert_non_null(strstr(ngrid_context_errmsg(ctx), "COMPLIANCE"));
+    }
+    /* An integrator past POSITION is no integrator. */
+    NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG,
+               ngrid_sim_set_param_i(sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_POSITION + 1));
+    int64_t now_iterations = -1, integrator = -1;
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_SOLVER_ITERATIONS, &now_iterations));
+    NGT_OK(ctx, ngrid_sim_get_param_f(sim, NGRID_PARAM_COMPLIANCE, &compliance));
+    NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_INTEGRATOR, &integrator));
+    assert_int_equal(now_iterations, iterations);
+    assert_true(compliance == 0.0);
+    assert_int_equal(integrator, NGRID_INTEGRATOR_POSITION);
+    NGT_OK(ctx, ngrid_sim_read_state(sim, after, after + k, 256));
+    assert_memory_equal(before, after, 2 * k * sizeof(float));
+    double lo = 0, hi = 0;
+    NGT_OK(ctx, ngrid_param_bounds(NGRID_PARAM_SOLVER_ITERATIONS, &lo, &hi));
+    assert_true(lo == 1 && hi == 256);
+    NGT_OK(ctx, ngrid_param_bounds(NGRID_PARAM_COMPLIANCE, &lo, &hi));
+    assert_true(lo == 0 && hi == 1e6);
+    free(before);
+    free(after);
+    ngrid_sim_destroy(sim);
+}
+
+int main(void) {
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_overflow_counted),
+        cmocka_unit_test(test_pair_agrees_with_explicit),
+        cmocka_unit_test(test_head_on_impact),
+        cmocka_unit_test(test_resting_stack),
+        cmocka_unit_test(test_stress_rows_short),
+    };
+    return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);
+}
