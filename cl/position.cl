@@ -26,21 +26,35 @@
  * listed, so contacts forming between two steps' lists start projected. */
 #define POSITION_MARGIN 0.25f
 
-/* Whether the pair (rel_pos = pB - pA, rel_vel = vB - vA) comes within
- * 2R + margin during the step: the closest approach of rel_pos + t rel_vel
- * dt over t in [0, 1]. Symmetric: negating both gives the same bits. */
-inline int position_may_touch(float4 rel_pos, float4 rel_vel, ngrid_physics P) {
+/* The pair's closest approach over the step (rel_pos = pB - pA, rel_vel =
+ * vB - vA): rel_pos + t rel_vel dt at the t in [0, 1] nearest 0.
+ * Symmetric: negating both gives the same bits. */
+inline float4 position_closest(float4 rel_pos, float4 rel_vel, ngrid_physics P) {
     float4 motion = rel_vel * P.time_step;
     float mm = dot_dims(motion, motion);
     float t = mm > 0.0f ? clamp(-dot_dims(rel_pos, motion) / mm, 0.0f, 1.0f) : 0.0f;
-    float4 closest = rel_pos + motion * t;
+    return rel_pos + motion * t;
+}
+
+/* Whether that approach comes within 2R + POSITION_MARGIN R. */
+inline int position_may_touch(float4 closest, ngrid_physics P) {
     float reach = (2.0f + POSITION_MARGIN) * P.radius;
     if (SHAPE(P) == SHAPE_BOX) return boxes_within(closest, reach);
     return dot_dims(closest, closest) < reach * reach;
 }
 
+/* The squared closest approach of records c and j (the list's priority). */
+inline float position_key(__global const float4 *pos, __global const float4 *vel, uint c, uint j,
+                          ngrid_physics P) {
+    float4 closest = position_closest(dims_mask(pos[j] - pos[c]), dims_mask(vel[j] - vel[c]), P);
+    return dot_dims(closest, closest);
+}
+
 /* Adds partner j of record c when the pair may touch; counts a contact
- * (the search's count: touching now) when it does. */
+ * (the search's count: touching now) when it does. A full list keeps the
+ * cap nearest approaches: the new partner replaces the farthest listed
+ * one if it comes nearer (the first such, so the order is the visit's);
+ * either way one partner is dropped and counted. */
 inline void position_consider(__global const float4 *pos, __global const float4 *vel, uint c,
                               uint j, float4 p, float4 v, uint cap, __global uint *list,
                               uint *len, uint *touching, __global uint *overflow,
@@ -48,15 +62,28 @@ inline void position_consider(__global const float4 *pos, __global const float4 
     float4 q = pos[j];
     if (record_id(q) >= P.particle_count) return;
     float4 rel_pos = dims_mask(q - p);
-    if (!position_may_touch(rel_pos, dims_mask(vel[j] - v), P)) return;
+    float4 closest = position_closest(rel_pos, dims_mask(vel[j] - v), P);
+    if (!position_may_touch(closest, P)) return;
     float4 n;
     float dist;
     if (shape_contact(rel_pos, 2.0f * P.radius, record_id(p), record_id(q), &n, &dist, P))
         (*touching)++;
-    if (*len < cap)
-        list[(size_t)c * cap + (*len)++] = j;
-    else
-        atomic_inc(overflow);
+    __global uint *mine = list + (size_t)c * cap;
+    if (*len < cap) {
+        mine[(*len)++] = j;
+        return;
+    }
+    atomic_inc(overflow);
+    uint far = 0;
+    float far_key = -1.0f;
+    for (uint k = 0; k < cap; k++) {
+        float key = position_key(pos, vel, c, mine[k], P);
+        if (key > far_key) {
+            far_key = key;
+            far = k;
+        }
+    }
+    if (dot_dims(closest, closest) < far_key) mine[far] = j;
 }
 
 /* The neighborhood grid's window of cell c, clipped at the lattice border. */
@@ -114,11 +141,38 @@ __kernel void ngrid_position_list_complete(
     counts[id] += touching;
 }
 
-/* The uniform grid's 3^d cells around record i (records in cell order). */
+/* The largest speed of the records into *max_speed: one work-group. */
+__kernel void ngrid_position_max_speed(__global const float4 *pos, __global const float4 *vel,
+                                       __global float *max_speed, uint records,
+                                       __local float *partial, ngrid_physics P) {
+    uint lid = get_local_id(0), lsz = get_local_size(0);
+    float fastest = 0.0f;
+    for (uint i = lid; i < records; i += lsz) {
+        float4 v = dims_mask(vel[i]);
+        if (record_id(pos[i]) < P.particle_count) fastest = fmax(fastest, sqrt(dot_dims(v, v)));
+    }
+    partial[lid] = fastest;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    if (lid == 0) {
+        for (uint t = 1; t < lsz; t++)
+            fastest = fmax(fastest, partial[t]);
+        max_speed[0] = fastest;
+    }
+}
+
+/* Grid cells beyond the 3^d block the list of a fast record reaches. */
+#define POSITION_MAX_REACH_CELLS 16
+
+/* The uniform grid's cells around record i (records in cell order): the
+ * 3^d block, widened by the cells the pair's motion over the step may
+ * cross (its speed plus the fastest record's, from max_speed), so that
+ * fast pairs are listed before they meet; at most POSITION_MAX_REACH_CELLS
+ * more on each side. */
 __kernel void ngrid_position_list_cells(__global const float4 *pos, __global const float4 *vel,
                                         __global uint *list, __global uint *list_len,
                                         __global uint *counts, __global uint *overflow, uint cap,
-                                        __global const uint *cell_first, uint records,
+                                        __global const uint *cell_first,
+                                        __global const float *max_speed, uint records,
                                         ngrid_grid G, ngrid_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
@@ -126,8 +180,17 @@ __kernel void ngrid_position_list_cells(__global const float4 *pos, __global con
     uint id = record_id(p), len = 0, touching = 0;
     if (id < P.particle_count) {
         float4 v = vel[i];
-        int x0, x1, y0, y1, z0, z1;
-        cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
+        float speed = sqrt(dot_dims(dims_mask(v), dims_mask(v)));
+        float reach = ceil((speed + max_speed[0]) * P.time_step * G.inv_cell);
+        int extra = 1 + (int)fmin(reach, (float)POSITION_MAX_REACH_CELLS);
+        int4 c = grid_cell(p, G);
+        int x0 = max(c.x - extra, 0), x1 = min(c.x + extra, (int)G.size[0] - 1);
+        int y0 = max(c.y - extra, 0), y1 = min(c.y + extra, (int)G.size[1] - 1);
+#if NG_DIMS == 3
+        int z0 = max(c.z - extra, 0), z1 = min(c.z + extra, (int)G.size[2] - 1);
+#else
+        int z0 = 0, z1 = 0;
+#endif
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++) {
                 uint row = grid_index((int4)(0, y, z, 0), G);
@@ -242,6 +305,23 @@ inline float4 position_bounds(float4 x, uint id, ngrid_physics P) {
     return x;
 }
 
+/* Shock propagation (Guendelman et al. 2003; Macklin et al. 2014, "mass
+ * scaling" by height): a contact moves the particle higher against gravity
+ * more, the lower one less, so a pile's weight reaches the floor in a few
+ * iterations instead of a column height's. Record a's share of the pair's
+ * correction, times 2 (1 for a level pair, or without gravity): a logistic
+ * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
+ * minus it, so the pair's corrections still sum to the projection. */
+#ifndef POSITION_SHOCK
+#define POSITION_SHOCK 3.0f
+#endif
+inline float position_share(float4 a, float4 b, ngrid_physics P) {
+    if (!HAS_GRAVITY(P)) return 1.0f;
+    float4 g = dims_mask((float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f));
+    float up = -dot_dims(dims_mask(a - b), g) / sqrt(dot_dims(g, g)); /* a above b */
+    return 2.0f / (1.0f + exp(-POSITION_SHOCK * up / (2.0f * P.radius)));
+}
+
 /* One Jacobi iteration: pred_in -> pred_out. compliance_dt2 is alpha / dt^2;
  * omega the relaxation of the averaged correction. */
 __kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *pred_in,
@@ -270,10 +350,11 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         float lam = lambda[e];
         float violation = d - contact; /* C: < 0 overlapping */
         if (violation >= 0.0f && lam == 0.0f) continue;
-        /* XPBD, unit masses: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~). */
+        /* XPBD: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~), with
+         * w_a + w_b = 2 (unit masses) split by height (shock propagation). */
         float next = fmax(lam + (-violation - compliance_dt2 * lam) / (2.0f + compliance_dt2), 0.0f);
         lambda[e] = next;
-        correction -= n * (next - lam);
+        correction -= n * ((next - lam) * position_share(x, q, P));
         active++;
     }
     /* Averaged and over-relaxed, never beyond the full correction: a lone

@@ -226,9 +226,12 @@ static int list(ngrid_sim *sim, ngridi_state *st) {
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells, arg = 0;
-    status = ngridi_position_list_args(sim, st, k, &arg);
+    cl_mem max_speed;
+    status = ngridi_position_max_speed(sim, st, &max_speed);
+    if (status == NGRID_OK) status = ngridi_position_list_args(sim, st, k, &arg);
     if (status != NGRID_OK) return status;
     cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
+    err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &max_speed);
     err |= clSetKernelArg(k, arg++, sizeof records, &records);
     err |= clSetKernelArg(k, arg++, sizeof grid, &grid);
     err |= clSetKernelArg(k, arg++, sizeof phys, &phys);

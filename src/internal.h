@@ -70,7 +70,8 @@ typedef struct ngridi_kernels {
     /* NGRID_INTEGRATOR_POSITION (cl/position.cl, src/position.c). */
     cl_kernel position_list_window;   /* NG: partners in the window */
     cl_kernel position_list_complete; /* NG: the completion's partners beyond it */
-    cl_kernel position_list_cells;    /* UG: partners in the 3^d cells */
+    cl_kernel position_max_speed;     /* UG: how far its list must reach */
+    cl_kernel position_list_cells;    /* UG: partners in the cells the motion may cross */
     cl_kernel position_list_all;      /* brute force: every record */
     cl_kernel position_predict;
     cl_kernel position_iterate; /* one Jacobi iteration */
@@ -81,7 +82,7 @@ typedef struct ngridi_kernels {
 } ngridi_kernels;
 /* How many cl_kernel members come before lane_width (program.c checks its
  * table against it at compile time). */
-#define NGRIDI_KERNEL_COUNT 35
+#define NGRIDI_KERNEL_COUNT 36
 
 /* The uniform grid as its kernels receive it (mirrors cl/hash.cl). */
 typedef struct ngridi_grid {
@@ -119,7 +120,8 @@ typedef struct ngridi_state {
 typedef struct ngridi_position {
     cl_mem pred[2];
     cl_mem list, list_len, lambda;
-    cl_mem overflow; /* one uint: partners dropped past cap, since creation */
+    cl_mem overflow;  /* one uint: partners dropped past cap, since creation */
+    cl_mem max_speed; /* one float: the fastest record's speed (the uniform grid's reach) */
     uint32_t cap;
 } ngridi_position;
 
@@ -492,7 +494,7 @@ void ngridi_completion_release(ngrid_sim *sim);
 /* ---- the position solver (position.c) ---- */
 
 /* NGRID_PARAM_SOLVER_ITERATIONS's default (measured: README, "Integrators"). */
-#define NGRIDI_SOLVER_ITERATIONS 10
+#define NGRIDI_SOLVER_ITERATIONS 16
 
 /* One NGRID_INTEGRATOR_POSITION step of st: the method's list, predict,
  * NGRID_PARAM_SOLVER_ITERATIONS Jacobi iterations, finalize. */
@@ -500,6 +502,8 @@ int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method);
 /* Sets a list kernel's first arguments (pos, vel, list, list_len, counts,
  * overflow, cap); *arg is the next one's index. */
 int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel k, cl_uint *arg);
+/* Enqueues the fastest record's speed into *out (a one-float buffer). */
+int ngridi_position_max_speed(ngrid_sim *sim, const ngridi_state *st, cl_mem *out);
 void ngridi_position_release(ngrid_sim *sim);
 /* Test hook: partners the lists dropped past their capacity since creation. */
 int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped);

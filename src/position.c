@@ -15,8 +15,8 @@
 
 void ngridi_position_release(ngrid_sim *sim) {
     ngridi_position *ps = &sim->position;
-    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1], &ps->list,
-                           &ps->list_len, &ps->lambda, &ps->overflow};
+    cl_mem *const all[] = {&ps->pred[0],  &ps->pred[1], &ps->list,     &ps->list_len,
+                           &ps->lambda,   &ps->overflow, &ps->max_speed};
     ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     ps->cap = 0;
 }
@@ -40,6 +40,7 @@ static int reserve(ngrid_sim *sim) {
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &ps->list_len, records * sizeof(cl_uint));
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &ps->overflow, sizeof(cl_uint));
+    if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &ps->max_speed, sizeof(cl_float));
     if (status == NGRID_OK) {
         cl_uint zero = 0;
         NGRIDI_CL(ctx, clEnqueueFillBuffer(ctx->queue, ps->overflow, &zero, sizeof zero, 0,
@@ -62,6 +63,28 @@ int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel 
     err |= clSetKernelArg(k, (*arg)++, sizeof cap, &cap);
     NGRIDI_CL(sim->ctx, err);
     return NGRID_OK;
+}
+
+/* Work-items of ngrid_position_max_speed's one group. */
+#define MAX_SPEED_GROUP 64
+
+int ngridi_position_max_speed(ngrid_sim *sim, const ngridi_state *st, cl_mem *out) {
+    ngrid_context *ctx = sim->ctx;
+    cl_kernel k = sim->kernels->position_max_speed;
+    ngridi_physics phys;
+    ngridi_physics_from_sim(sim, &phys);
+    cl_uint records = sim->cells;
+    size_t group = ngridi_work_group_limit(ctx, k);
+    if (group > MAX_SPEED_GROUP) group = MAX_SPEED_GROUP;
+    cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->position.max_speed);
+    err |= clSetKernelArg(k, 3, sizeof records, &records);
+    err |= clSetKernelArg(k, 4, group * sizeof(cl_float), NULL);
+    err |= clSetKernelArg(k, 5, sizeof phys, &phys);
+    NGRIDI_CL(ctx, err);
+    *out = sim->position.max_speed;
+    return ngridi_enqueue(sim, k, group, group, NGRID_PHASE_GATHER);
 }
 
 static int predict(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys) {

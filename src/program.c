@@ -129,6 +129,7 @@ static int create_kernels(ngrid_context *ctx, cl_program program, ngridi_kernels
                  {"ngrid_complete", &k->complete},
                  {"ngrid_position_list_window", &k->position_list_window},
                  {"ngrid_position_list_complete", &k->position_list_complete},
+                 {"ngrid_position_max_speed", &k->position_max_speed},
                  {"ngrid_position_list_cells", &k->position_list_cells},
                  {"ngrid_position_list_all", &k->position_list_all},
                  {"ngrid_position_predict", &k->position_predict},

@@ -271,7 +271,10 @@ class Simulation:
                           "the recall target moves it)")
     sort = _IntParam("SORT", "FULL (bitonic per axis, every step; default) or INCREMENTAL")
     sort_passes = _IntParam("SORT_PASSES", "odd-even passes per axis per step with SORT_INCREMENTAL")
-    integrator = _IntParam("INTEGRATOR", "EULER (default), SYMPLECTIC_EULER or VERLET")
+    integrator = _IntParam("INTEGRATOR", "EULER (default), SYMPLECTIC_EULER, VERLET or POSITION "
+                           "(the position-level contact solver)")
+    solver_iterations = _IntParam("SOLVER_ITERATIONS", "Jacobi iterations per step of POSITION, "
+                                  "1..256")
     shape = _IntParam("SHAPE", "SPHERE (circle in 2D; default) or BOX (axis-aligned, half-size R)")
     specialize = _IntParam("SPECIALIZE", "1: kernels specialized to the scene's features; 0: "
                            "generic kernels")
@@ -299,6 +302,8 @@ class Simulation:
     collider_z = _FloatParam("COLLIDER_Z", "the movable sphere's centre, z (default 0.8)")
     collider_radius = _FloatParam("COLLIDER_RADIUS", "the movable sphere's radius (default 0.2)")
     max_speed = _FloatParam("MAX_SPEED", "speed clamp per step; 0 = off (default)")
+    compliance = _FloatParam("COMPLIANCE", "POSITION's contact compliance (XPBD alpha); "
+                             "0 = rigid (default)")
     recall_target = _FloatParam("RECALL_TARGET", "the neighborhood grid keeps its estimated "
                                 "contact recall at or above this (default 0.99); 0 = fixed "
                                 "NG_RADIUS")
