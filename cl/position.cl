@@ -56,9 +56,8 @@ inline float position_key(__global const float4 *pos, __global const float4 *vel
  * one if it comes nearer (the first such, so the order is the visit's);
  * either way one partner is dropped and counted. */
 inline void position_consider(__global const float4 *pos, __global const float4 *vel, uint c,
-                              uint j, float4 p, float4 v, uint cap, __global uint *list,
-                              uint *len, uint *touching, __global uint *overflow,
-                              ngrid_physics P) {
+                              uint j, float4 p, float4 v, uint cap, __global uint *list, uint *len,
+                              uint *touching, __global uint *overflow, ngrid_physics P) {
     float4 q = pos[j];
     if (record_id(q) >= P.particle_count) return;
     float4 rel_pos = dims_mask(q - p);
@@ -86,6 +85,16 @@ inline void position_consider(__global const float4 *pos, __global const float4 
     if (dot_dims(closest, closest) < far_key) mine[far] = j;
 }
 
+/* position_consider for the records first .. end - 1 but c itself: a
+ * lattice row of the window, the uniform grid's cells of one row, or all. */
+inline void position_consider_range(__global const float4 *pos, __global const float4 *vel, uint c,
+                                    uint first, uint end, float4 p, float4 v, uint cap,
+                                    __global uint *list, uint *len, uint *touching,
+                                    __global uint *overflow, ngrid_physics P) {
+    for (uint j = first; j < end; j++)
+        if (j != c) position_consider(pos, vel, c, j, p, v, cap, list, len, touching, overflow, P);
+}
+
 /* The neighborhood grid's window of cell c, clipped at the lattice border. */
 __kernel void ngrid_position_list_window(__global const float4 *pos, __global const float4 *vel,
                                          __global uint *list, __global uint *list_len,
@@ -104,12 +113,8 @@ __kernel void ngrid_position_list_window(__global const float4 *pos, __global co
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++) {
                 uint row = (uint)(y + (int)ly * z) * lx;
-                for (int x = x0; x <= x1; x++) {
-                    uint j = row + (uint)x;
-                    if (j != c)
-                        position_consider(pos, vel, c, j, p, v, cap, list, &len, &touching,
-                                          overflow, P);
-                }
+                position_consider_range(pos, vel, c, row + (uint)x0, row + (uint)x1 + 1u, p, v, cap,
+                                        list, &len, &touching, overflow, P);
             }
         counts[id] = touching;
     }
@@ -118,12 +123,13 @@ __kernel void ngrid_position_list_window(__global const float4 *pos, __global co
 
 /* The exact completion's lists (src/completion.c) added to the window's:
  * each owner appends its partners beyond the window. */
-__kernel void ngrid_position_list_complete(
-    __global const float4 *pos, __global const float4 *vel, __global uint *list,
-    __global uint *list_len, __global uint *counts, __global uint *overflow, uint cap,
-    __global const uint *cell_of, __global const uint *owners, __global const uint *start,
-    uint owner_count, __global const uint *partners, uint lx, uint ly, int4 window,
-    ngrid_physics P) {
+__kernel void ngrid_position_list_complete(__global const float4 *pos, __global const float4 *vel,
+                                           __global uint *list, __global uint *list_len,
+                                           __global uint *counts, __global uint *overflow, uint cap,
+                                           __global const uint *cell_of,
+                                           __global const uint *owners, __global const uint *start,
+                                           uint owner_count, __global const uint *partners, uint lx,
+                                           uint ly, int4 window, ngrid_physics P) {
     uint k = get_global_id(0);
     if (k >= owner_count) return;
     uint id = owners[k], c = cell_of[id];
@@ -172,8 +178,8 @@ __kernel void ngrid_position_list_cells(__global const float4 *pos, __global con
                                         __global uint *list, __global uint *list_len,
                                         __global uint *counts, __global uint *overflow, uint cap,
                                         __global const uint *cell_first,
-                                        __global const float *max_speed, uint records,
-                                        ngrid_grid G, ngrid_physics P) {
+                                        __global const float *max_speed, uint records, ngrid_grid G,
+                                        ngrid_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i];
@@ -194,11 +200,9 @@ __kernel void ngrid_position_list_cells(__global const float4 *pos, __global con
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++) {
                 uint row = grid_index((int4)(0, y, z, 0), G);
-                uint end = cell_first[row + (uint)x1 + 1u];
-                for (uint j = cell_first[row + (uint)x0]; j < end; j++)
-                    if (j != i)
-                        position_consider(pos, vel, i, j, p, v, cap, list, &len, &touching,
-                                          overflow, P);
+                position_consider_range(pos, vel, i, cell_first[row + (uint)x0],
+                                        cell_first[row + (uint)x1 + 1u], p, v, cap, list, &len,
+                                        &touching, overflow, P);
             }
         counts[id] = touching;
     }
@@ -216,9 +220,8 @@ __kernel void ngrid_position_list_all(__global const float4 *pos, __global const
     uint id = record_id(p), len = 0, touching = 0;
     if (id < P.particle_count) {
         float4 v = vel[i];
-        for (uint j = 0; j < records; j++)
-            if (j != i)
-                position_consider(pos, vel, i, j, p, v, cap, list, &len, &touching, overflow, P);
+        position_consider_range(pos, vel, i, 0, records, p, v, cap, list, &len, &touching, overflow,
+                                P);
         counts[id] = touching;
     }
     list_len[i] = len;
@@ -345,14 +348,15 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         uint j = list[e];
         float4 q = pred_in[j];
         float4 n;
-        float d = position_separation(dims_mask(q - x), dims_mask(pos[j] - x0), id, record_id(q),
-                                      &n, P);
+        float d =
+            position_separation(dims_mask(q - x), dims_mask(pos[j] - x0), id, record_id(q), &n, P);
         float lam = lambda[e];
         float violation = d - contact; /* C: < 0 overlapping */
         if (violation >= 0.0f && lam == 0.0f) continue;
         /* XPBD: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~), with
          * w_a + w_b = 2 (unit masses) split by height (shock propagation). */
-        float next = fmax(lam + (-violation - compliance_dt2 * lam) / (2.0f + compliance_dt2), 0.0f);
+        float next =
+            fmax(lam + (-violation - compliance_dt2 * lam) / (2.0f + compliance_dt2), 0.0f);
         lambda[e] = next;
         correction -= n * ((next - lam) * position_share(x, q, P));
         active++;

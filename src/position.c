@@ -15,8 +15,8 @@
 
 void ngridi_position_release(ngrid_sim *sim) {
     ngridi_position *ps = &sim->position;
-    cl_mem *const all[] = {&ps->pred[0],  &ps->pred[1], &ps->list,     &ps->list_len,
-                           &ps->lambda,   &ps->overflow, &ps->max_speed};
+    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1],  &ps->list,     &ps->list_len,
+                           &ps->lambda,  &ps->overflow, &ps->max_speed};
     ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     ps->cap = 0;
 }
@@ -105,8 +105,8 @@ static int predict(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys)
 
 /* `iterations` Jacobi iterations from pred[0]; *result: the buffer holding
  * their result. */
-static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys,
-                   int64_t iterations, int *result) {
+static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int64_t iterations,
+                   int *result) {
     ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_iterate;
     cl_uint cells = sim->cells, cap = ps->cap;

@@ -167,8 +167,8 @@ static void test_head_on_impact(void **state) {
                              what, s, (double)gap, 2.0 * radius);
                 for (uint32_t a = 0; a < 2 * dims; a++)
                     if (!(fabsf(vel[a]) <= speed * 1.0001f))
-                        fail_msg("%s, step %d: velocity component %g above the impact's %g",
-                                 what, s, (double)vel[a], (double)speed);
+                        fail_msg("%s, step %d: velocity component %g above the impact's %g", what,
+                                 s, (double)vel[a], (double)speed);
             }
             printf("  %s: apart by %.3f R after 20 steps, vx %.3g / %.3g\n", what,
                    (double)((pos[dims] - pos[0]) / radius), (double)vel[0], (double)vel[dims]);
@@ -380,12 +380,9 @@ static void test_bad_input(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_input),
-        cmocka_unit_test(test_deterministic),
-        cmocka_unit_test(test_overflow_counted),
-        cmocka_unit_test(test_pair_agrees_with_explicit),
-        cmocka_unit_test(test_head_on_impact),
-        cmocka_unit_test(test_resting_stack),
+        cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_overflow_counted),  cmocka_unit_test(test_pair_agrees_with_explicit),
+        cmocka_unit_test(test_head_on_impact),    cmocka_unit_test(test_resting_stack),
         cmocka_unit_test(test_stress_rows_short),
     };
     return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);

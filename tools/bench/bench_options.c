@@ -650,8 +650,9 @@ void bench_print_help(void) {
            "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
            "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
            "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
-           "  SYMPLECTIC, VERLET and POSITION the same physics in physical units, those values / 0.5\n"
-           "  (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep keeps that\n"
+           "  SYMPLECTIC, VERLET and POSITION the same physics in physical units, those\n"
+           "  values / 0.5 (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep\n"
+           "  keeps that\n"
            "  physics at every dt: the physical integrators keep their values and EULER gets\n"
            "  them times dt, so all three integrate the same system.\n"
            "  Scenarios (rows per dims, and per integrator except the last two):\n",

@@ -24,7 +24,7 @@ const char *const stress_scenario_names[SC_COUNT] = {
 /* NGRID_INTEGRATOR_POSITION's targets (issue 20): it never lets particles
  * pass through, so its penetration is judged where the explicit ones' is
  * not, and its stable dt against EULER's. */
-#define POSITION_LONG_MAX_PENETRATION 0.1 /* R */
+#define POSITION_LONG_MAX_PENETRATION 0.1  /* R */
 #define POSITION_FAST_MAX_PENETRATION 0.25 /* R, the dam and the injection */
 #define POSITION_DT_OVER_EULER 2.0
 
@@ -785,9 +785,8 @@ static void injection(struct stress *st, int integrator, int dims) {
     const uint32_t n = st->opt->particles;
     bench_config cfg = stress_config(st, integrator, dims, NGRID_SCENE_RANDOM, n);
     struct stress_setup su;
-    struct criteria c = {integrator == NGRID_INTEGRATOR_POSITION ? POSITION_FAST_MAX_PENETRATION
-                                                                 : 0.0,
-                         0, 0};
+    struct criteria c = {
+        integrator == NGRID_INTEGRATOR_POSITION ? POSITION_FAST_MAX_PENETRATION : 0.0, 0, 0};
     struct watch w;
     struct stress_row r;
     char label[96];
@@ -806,8 +805,7 @@ static void injection(struct stress *st, int integrator, int dims) {
              "%.3g R at step %d (%s)",
              w.failed ? w.reason : "", w.failed ? "; " : "", INJECTION_SPEED,
              INJECTION_SPEED * 2.0 * su.radius_used / su.dt, w.max_penetration,
-             w.max_penetration_step,
-             c.max_penetration > 0 ? "limit < 0.25 R" : "not judged");
+             w.max_penetration_step, c.max_penetration > 0 ? "limit < 0.25 R" : "not judged");
     stress_row_done(st, &r);
 }
 
@@ -971,8 +969,8 @@ int bench_stress_main(const bench_options *opt) {
     for (sc = 0; sc < SC_COUNT; sc++) {
         int per_integrator = sc != SC_NAN_STATE && sc != SC_PARAM_BOUNDS;
         if (mask & (1 << sc))
-            rows += dims_count *
-                    (per_integrator ? (opt->integrator_given ? 1 : integrator_count) : 1);
+            rows +=
+                dims_count * (per_integrator ? (opt->integrator_given ? 1 : integrator_count) : 1);
     }
     if (bench_session_open(&st.s, opt) != 0) return 1;
     bench_progress_begin(&st.s.progress, opt->quiet, rows, (double)rows * opt->particles);
