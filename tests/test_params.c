@@ -26,6 +26,7 @@ static const param_info params[] = {
     {NGRID_PARAM_SPECIALIZE, "SPECIALIZE", 1, 1, 1},
     {NGRID_PARAM_WALLS, "WALLS", 1, 1, 1},
     {NGRID_PARAM_TIMINGS, "TIMINGS", 1, 1, 1},
+    {NGRID_PARAM_SOLVER_ITERATIONS, "SOLVER_ITERATIONS", 1, 16, 16},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1.0 / 64.0, 1.0 / 512.0},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0.5, 0.5},
@@ -44,6 +45,7 @@ static const param_info params[] = {
     {NGRID_PARAM_COLLIDER_Z, "COLLIDER_Z", 0, 0.8, 0.8},
     {NGRID_PARAM_COLLIDER_RADIUS, "COLLIDER_RADIUS", 0, 0.2, 0.2},
     {NGRID_PARAM_MAX_SPEED, "MAX_SPEED", 0, 0.0, 0.0},
+    {NGRID_PARAM_COMPLIANCE, "COMPLIANCE", 0, 0.0, 0.0},
 };
 #define PARAM_COUNT (sizeof params / sizeof params[0])
 
@@ -149,7 +151,7 @@ static void test_bounds_sane(void **state) {
         double lo, hi;
     } exact[] = {
         {NGRID_PARAM_METHOD, 1, 3}, {NGRID_PARAM_NG_RADIUS, 1, 8},
-        {NGRID_PARAM_SORT, 1, 2},   {NGRID_PARAM_INTEGRATOR, 1, 3},
+        {NGRID_PARAM_SORT, 1, 2},   {NGRID_PARAM_INTEGRATOR, 1, 4},
         {NGRID_PARAM_SHAPE, 1, 2},  {NGRID_PARAM_SPECIALIZE, 0, 1},
         {NGRID_PARAM_WALLS, 0, 1},  {NGRID_PARAM_TIMINGS, 0, 1},
     };
