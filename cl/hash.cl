@@ -2,24 +2,8 @@
  * cell of at least 2R per particle, a stable LSD radix sort of (cell, record)
  * in chunks, cell ranges, and the 27-cell (9 in 2D) collide, a row of three
  * cells at a time (on CPUs a vector lane per record, ngrid_hash_collide_lanes).
- * Needs ngrid_shared.h (ngridi_grid), physics.cl, lanes.cl and window.cl. */
-
-/* The cell of a position, clamped to the grid: outside the box means the
- * border cell, never a wrap-around. */
-inline int4 grid_cell(float4 p, ngridi_grid G) {
-    float4 f = floor((p - (float4)(G.origin)) * G.inv_cell);
-    int4 c = convert_int4_sat(f);
-    c = clamp(c, (int4)(0), (int4)((int)G.size[0] - 1, (int)G.size[1] - 1, (int)G.size[2] - 1, 0));
-#if NG_DIMS == 2
-    c.z = 0;
-#endif
-    c.w = 0;
-    return c;
-}
-
-inline uint grid_index(int4 c, ngridi_grid G) {
-    return (uint)c.x + G.size[0] * ((uint)c.y + G.size[1] * (uint)c.z);
-}
+ * Needs ngrid_shared.h (ngridi_grid), physics.cl, lanes.cl, window.cl and
+ * grid.cl. */
 
 /* Cell per record; sentinels get cell_count so they sort last. */
 __kernel void ngrid_hash(__global const float4 *pos, __global uint *keys, __global uint *vals,

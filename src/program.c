@@ -21,8 +21,10 @@ enum {
     SRC_SORT,
     SRC_GATHER,
     SRC_GATHER_ROWS,
+    SRC_GRID,
     SRC_HASH,
     SRC_BRUTE,
+    SRC_POSITION,
     SRC_METRICS,
     SRC_COUNT
 };
@@ -35,8 +37,10 @@ static const char *const source_names[SRC_COUNT] = {NULL,
                                                     "ngrid_sort.cl",
                                                     "ngrid_gather.cl",
                                                     "ngrid_gather_rows.cl",
+                                                    "grid.cl",
                                                     "hash.cl",
                                                     "brute.cl",
+                                                    "position.cl",
                                                     "metrics.cl"};
 
 typedef struct kernel_entry {
@@ -67,6 +71,15 @@ static const kernel_entry hash_kernels[] = {KERNEL("ngrid_hash", hash),
                                             KERNEL("ngrid_hash_collide_lanes", hash_collide_lanes),
                                             KERNEL("ngrid_hash_check", hash_check)};
 static const kernel_entry brute_kernels[] = {KERNEL("ngrid_brute_collide", brute_collide)};
+static const kernel_entry position_kernels[] = {
+    KERNEL("ngrid_position_list_window", position_list_window),
+    KERNEL("ngrid_position_list_complete", position_list_complete),
+    KERNEL("ngrid_position_max_speed", position_max_speed),
+    KERNEL("ngrid_position_list_cells", position_list_cells),
+    KERNEL("ngrid_position_list_all", position_list_all),
+    KERNEL("ngrid_position_predict", position_predict),
+    KERNEL("ngrid_position_iterate", position_iterate),
+    KERNEL("ngrid_position_finalize", position_finalize)};
 static const kernel_entry metrics_kernels[] = {
     KERNEL("ngrid_metric_values", metric_values), KERNEL("ngrid_scatter_by_id", scatter_by_id),
     KERNEL("ngrid_force_error_values", force_error_values), KERNEL("ngrid_reduce", reduce),
@@ -94,8 +107,17 @@ static const program_group groups[] = {
      1,
      gather_kernels,
      COUNT(gather_kernels)},
-    {"hash", {SRC_PHYSICS, SRC_LANES, SRC_WINDOW, SRC_HASH}, 0, hash_kernels, COUNT(hash_kernels)},
+    {"hash",
+     {SRC_PHYSICS, SRC_LANES, SRC_WINDOW, SRC_GRID, SRC_HASH},
+     0,
+     hash_kernels,
+     COUNT(hash_kernels)},
     {"brute", {SRC_PHYSICS, SRC_BRUTE}, 0, brute_kernels, COUNT(brute_kernels)},
+    {"position",
+     {SRC_PHYSICS, SRC_WINDOW, SRC_GRID, SRC_POSITION},
+     0,
+     position_kernels,
+     COUNT(position_kernels)},
     {"metrics", {SRC_PHYSICS, SRC_METRICS}, 0, metrics_kernels, COUNT(metrics_kernels)}};
 
 /* Every kernel member of ngridi_kernels, and only those, is in one group
@@ -103,7 +125,7 @@ static const program_group groups[] = {
 NGRIDI_STATIC_CHECK(groups_cover_every_kernel,
                     COUNT(step_kernels) + COUNT(sort_kernels) + COUNT(gather_kernels) +
                                 COUNT(hash_kernels) + COUNT(brute_kernels) +
-                                COUNT(metrics_kernels) ==
+                                COUNT(position_kernels) + COUNT(metrics_kernels) ==
                             NGRIDI_KERNEL_COUNT &&
                         offsetof(ngridi_kernels, lane_width) ==
                             NGRIDI_KERNEL_COUNT * sizeof(cl_kernel));

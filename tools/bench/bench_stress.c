@@ -23,9 +23,10 @@ static const struct stress_scenario scenarios[] = {
      .runs = 1,
      .per_integrator = 1,
      .criteria = {.max_penetration = 0.5, .energy_rise = 0.01},
+     .position_max_penetration = 0.1,
      .run = stress_long_run,
-     .help = "paper scene, --long-steps steps: penetration < 0.5 R and total\n"
-             "                    energy <= E_0 + 1% of |E_0| at every sample"},
+     .help = "paper scene, --long-steps steps: penetration < 0.5 R (position:\n"
+             "                    < 0.1 R) and total energy <= E_0 + 1% of |E_0| at every sample"},
     {.name = "dt_sweep",
      .scene = NGRID_SCENE_PAPER,
      .steps = STRESS_STEPS_SWEEP,
@@ -37,8 +38,8 @@ static const struct stress_scenario scenarios[] = {
              "                    the first unstable one, then 3 geometric bisections between the\n"
              "                    last stable and the first unstable dt (to ~4%); stable:\n"
              "                    --sweep-steps steps, penetration < 1 R; time_step = the largest\n"
-             "                    stable dt; pass when that is >= 0.5, the default; detail lists\n"
-             "                    the series"},
+             "                    stable dt; pass when that is >= 0.5, the default (position: and\n"
+             "                    >= 2x euler's); detail lists the series"},
     {.name = "coincident",
      .scene = NGRID_SCENE_PAPER,
      .steps = 1000,
@@ -65,9 +66,11 @@ static const struct stress_scenario scenarios[] = {
      .runs = 1,
      .per_integrator = 1,
      .setup = {.injection = 5.0},
+     .position_max_penetration = 0.25,
      .run = stress_injection,
      .help = "random scene at 5 x 2R/dt, even ids toward their nearest wall,\n"
-             "                    odd ids toward the centre, 1,000 steps"},
+             "                    odd ids toward the centre, 1,000 steps (position: penetration\n"
+             "                    < 0.25 R)"},
     {.name = "dam_incremental",
      .scene = NGRID_SCENE_DAM,
      .method = NGRID_METHOD_NEIGHBORHOOD_GRID,
@@ -75,11 +78,12 @@ static const struct stress_scenario scenarios[] = {
      .runs = 2, /* the full sort's, the incremental's */
      .per_integrator = 1,
      .criteria = {.recall_tolerance = 0.005},
+     .position_max_penetration = 0.25,
      .run = stress_dam,
      .help = "the dam on ng with the incremental sort beside the full sort,\n"
              "                    1,000 steps: recall within 0.005 of the full sort's at every\n"
              "                    sample; when it falls behind, detail says how many passes\n"
-             "                    (doubling, up to 16) keep up"},
+             "                    (doubling, up to 16) keep up (position: penetration < 0.25 R)"},
     {.name = "nan_state",
      .scene = NGRID_SCENE_PAPER,
      .steps = 10 /* before the bad writes, and after */,
@@ -138,7 +142,8 @@ static int parse_scenarios(const char *text) {
 }
 
 int bench_stress_main(const bench_options *opt) {
-    /* Per integrator: each of the tools' (euler, symplectic, verlet), or --integrator's. */
+    /* Per integrator: each of the tools' (euler, symplectic, verlet, position), or --integrator's.
+     */
     const int integrators = (int)tool_integrators.count;
     struct stress st;
     struct stress_run run;
@@ -209,10 +214,10 @@ void bench_stress_help(void) {
            "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
            "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
            "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
-           "  SYMPLECTIC and VERLET the same physics in physical units, those values / 0.5\n"
-           "  (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep keeps that\n"
-           "  physics at every dt: the physical integrators keep their values and EULER gets\n"
-           "  them times dt, so all three integrate the same system.\n"
+           "  SYMPLECTIC, VERLET and POSITION the same physics in physical units, those\n"
+           "  values / 0.5 (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep\n"
+           "  keeps that physics at every dt: the physical integrators keep their values and\n"
+           "  EULER gets them times dt, so all of them integrate the same system.\n"
            "  Scenarios (rows per dims, and per integrator except the last two):\n",
            BENCH_DEFAULT_STRESS_PARTICLES, BENCH_DEFAULT_LONG_STEPS, BENCH_DEFAULT_SWEEP_STEPS,
            BENCH_DEFAULT_STRESS_SAMPLE_EVERY);

@@ -55,6 +55,9 @@ struct stress_scenario {
     uint32_t limit;     /* > 0: at most this many particles */
     int per_integrator; /* a row per integrator (else one, on euler, integrator "-") */
     struct criteria criteria;
+    /* > 0: NGRID_INTEGRATOR_POSITION's penetration limit, where it never
+     * lets particles pass through and the explicit ones are not judged. */
+    double position_max_penetration;
     struct stress_setup setup; /* the flags; integrator and dt are the run's */
     void (*run)(struct stress *st, const struct stress_run *run);
     const char *help; /* --help's lines, continuation lines indented 20 */
@@ -71,7 +74,8 @@ struct stress_run {
     int dims;
     uint32_t particles;
     int steps;
-    bench_config cfg; /* on the physics scenarios' method */
+    struct criteria criteria; /* the scenario's, for this integrator */
+    bench_config cfg;         /* on the physics scenarios' method */
     struct stress_setup su;
     char label[96]; /* "long_run euler 3D" */
 };

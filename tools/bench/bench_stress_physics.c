@@ -23,8 +23,20 @@
  * doubled up to this many to say how many would keep up. */
 #define DAM_MAX_PASSES 16
 
+/* NGRID_INTEGRATOR_POSITION's largest stable dt must reach this many times
+ * EULER's (issue 20). */
+#define POSITION_DT_OVER_EULER 2.0
+
+/* The penetration limit a row keeps to, as its detail says it: "limit < x R",
+ * or "not judged" where the scenario sets none for this integrator. */
+static const char *judged(const struct stress_run *run, char *text, size_t cap) {
+    if (!(run->criteria.max_penetration > 0)) return "not judged";
+    snprintf(text, cap, "limit < %g R", run->criteria.max_penetration);
+    return text;
+}
+
 void stress_long_run(struct stress *st, const struct stress_run *run) {
-    const struct criteria *c = &run->sc->criteria;
+    const struct criteria *c = &run->criteria;
     struct stress_setup su = run->su;
     struct watch w;
     struct stress_row r;
@@ -47,7 +59,7 @@ static int sweep_trial(struct stress *st, const struct stress_run *run, double d
     struct stress_setup su = run->su;
     int status;
     su.dt = dt;
-    status = stress_watched_run(st, run, &cfg, &su, run->steps, &run->sc->criteria, NULL, w);
+    status = stress_watched_run(st, run, &cfg, &su, run->steps, &run->criteria, NULL, w);
     if (status != NGRID_OK) return status;
     return w->failed || w->steps_run < run->steps ? 1 : 0;
 }
@@ -92,7 +104,7 @@ static double next_sweep_dt(struct sweep_cursor *at, double best, double unstabl
 
 void stress_dt_sweep(struct stress *st, const struct stress_run *run) {
     const int integrator = run->integrator, dims = run->dims;
-    const double limit = run->sc->criteria.max_penetration;
+    const double limit = run->criteria.max_penetration;
     struct watch w, best_w, first_w; /* first_w: the DT_FIRST trial's */
     struct stress_row r;
     struct sweep_log log = {"", ""};
@@ -121,8 +133,11 @@ void stress_dt_sweep(struct stress *st, const struct stress_run *run) {
     if (best > 0) stress_row_from_watch(&r, &best_w); /* the metrics of the largest stable dt */
     r.steps = run->steps;
     r.time_step = best;
-    /* Stable at the library's default time step at least. */
+    /* Stable at the library's default time step at least; POSITION at
+     * POSITION_DT_OVER_EULER x EULER's too. */
     r.pass = best >= 0.5;
+    if (integrator == NGRID_INTEGRATOR_POSITION && st->euler_dt[dims] > 0)
+        r.pass = r.pass && best >= POSITION_DT_OVER_EULER * st->euler_dt[dims];
     if (integrator == NGRID_INTEGRATOR_EULER) st->euler_dt[dims] = best;
     used = (size_t)snprintf(r.detail, sizeof(r.detail),
                             "largest stable dt %.4g (stable: %d steps, 0 non-finite, 0 escaped, "
@@ -142,8 +157,9 @@ void stress_dt_sweep(struct stress *st, const struct stress_run *run) {
                                  first_stopped ? ", stopped at its first failure" : "",
                                  first_w.max_penetration);
     if (integrator != NGRID_INTEGRATOR_EULER && st->euler_dt[dims] > 0 && used < sizeof(r.detail))
-        snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's",
-                 best / st->euler_dt[dims]);
+        snprintf(r.detail + used, sizeof(r.detail) - used, "; %.3gx euler's%s",
+                 best / st->euler_dt[dims],
+                 integrator == NGRID_INTEGRATOR_POSITION ? " (target >= 2x)" : "");
     stress_row_done(st, &r);
 }
 
@@ -168,8 +184,7 @@ void stress_coincident(struct stress *st, const struct stress_run *run) {
     const struct run_hooks hooks = {NULL, note_separation, &separated_at};
 
     /* Sample by sample, to see when they separate. */
-    if (stress_watched_run(st, run, &cfg, &su, run->steps, &run->sc->criteria, &hooks, &w) !=
-        NGRID_OK)
+    if (stress_watched_run(st, run, &cfg, &su, run->steps, &run->criteria, &hooks, &w) != NGRID_OK)
         return;
     stress_row_init(&r, run, &run->cfg);
     stress_row_from_watch(&r, &w);
@@ -223,6 +238,7 @@ void stress_compression(struct stress *st, const struct stress_run *run) {
 }
 
 void stress_injection(struct stress *st, const struct stress_run *run) {
+    char judged_text[32];
     struct stress_setup su = run->su;
     struct watch w;
     struct stress_row r;
@@ -231,10 +247,10 @@ void stress_injection(struct stress *st, const struct stress_run *run) {
     snprintf(r.detail, sizeof(r.detail),
              "%s%srandom scene at speed %g x 2R/dt = %.4g: even ids toward their nearest wall, "
              "odd ids toward the centre; criteria 0 non-finite, 0 escaped; max penetration "
-             "%.3g R at step %d (not judged)",
+             "%.3g R at step %d (%s)",
              w.failed ? w.reason : "", w.failed ? "; " : "", su.injection,
-             su.injection * 2.0 * su.radius_used / su.dt, w.max_penetration,
-             w.max_penetration_step);
+             su.injection * 2.0 * su.radius_used / su.dt, w.max_penetration, w.max_penetration_step,
+             judged(run, judged_text, sizeof judged_text));
     stress_row_done(st, &r);
 }
 
@@ -258,7 +274,7 @@ static int dam_sorted(struct stress *st, const struct stress_run *run, int sort,
     cfg.sort = sort;
     cfg.passes = passes;
     *cfg_out = cfg;
-    return stress_watched_run(st, run, &cfg, &su, run->steps, &run->sc->criteria, &hooks, w);
+    return stress_watched_run(st, run, &cfg, &su, run->steps, &run->criteria, &hooks, w);
 }
 
 /* The largest shortfall of inc[] against full[] over n samples (its index). */
@@ -274,8 +290,9 @@ static int worst_shortfall(const double *inc, const double *full, int n) {
  * it falls behind, the passes are doubled (up to DAM_MAX_PASSES) to report
  * how many would keep up. */
 void stress_dam(struct stress *st, const struct stress_run *run) {
+    char judged_text[32];
     const int steps = run->steps, samples = steps / st->opt->sample_every + 2;
-    const double tolerance = run->sc->criteria.recall_tolerance;
+    const double tolerance = run->criteria.recall_tolerance;
     double *full = calloc((size_t)samples, sizeof(double));
     double *inc = calloc((size_t)samples, sizeof(double));
     double *more_inc = calloc((size_t)samples, sizeof(double));
@@ -326,13 +343,14 @@ void stress_dam(struct stress *st, const struct stress_run *run) {
     snprintf(r.detail, sizeof(r.detail),
              "%s%s%sdam collapse, incremental sort (passes %d) beside the full sort; criteria 0 "
              "non-finite, 0 escaped, recall within %g of the full sort's at every sample: worst "
-             "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (not "
-             "judged: missed contacts)",
+             "%.4f vs %.4f (%+.4f) at step %d, end %.4f vs %.4f%s; max penetration %.3g R (%s)",
              w.failed ? w.reason : "", w.failed ? "; " : "",
              full_w.failed ? "the full sort's run failed too; " : "", st->opt->passes, tolerance,
              inc[worst], full[worst], inc[worst] - full[worst],
              worst * st->opt->sample_every < steps ? worst * st->opt->sample_every : steps,
-             inc[used - 1], full[used - 1], enough, w.max_penetration);
+             inc[used - 1], full[used - 1], enough, w.max_penetration,
+             run->criteria.max_penetration > 0 ? judged(run, judged_text, sizeof judged_text)
+                                               : "not judged: missed contacts");
     stress_row_done(st, &r);
 done:
     free(full);

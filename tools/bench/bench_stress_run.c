@@ -310,6 +310,9 @@ void stress_begin(struct stress *st, const struct stress_scenario *sc, int integ
     run->integrator = integrator;
     run->dims = dims;
     run->particles = sc->limit && opt->particles > sc->limit ? sc->limit : opt->particles;
+    run->criteria = sc->criteria;
+    if (used == NGRID_INTEGRATOR_POSITION && sc->position_max_penetration > 0)
+        run->criteria.max_penetration = sc->position_max_penetration;
     run->steps = sc->steps == STRESS_STEPS_LONG    ? opt->long_steps
                  : sc->steps == STRESS_STEPS_SWEEP ? opt->sweep_steps
                                                    : sc->steps;
@@ -456,7 +459,7 @@ int stress_watched_scenario(struct stress *st, const struct stress_run *run,
                             struct stress_setup *su, const struct run_hooks *hooks, struct watch *w,
                             struct stress_row *r) {
     bench_config cfg = run->cfg;
-    int status = stress_watched_run(st, run, &cfg, su, run->steps, &run->sc->criteria, hooks, w);
+    int status = stress_watched_run(st, run, &cfg, su, run->steps, &run->criteria, hooks, w);
     if (status == NGRID_OK) watched_row(r, run, w);
     return status;
 }

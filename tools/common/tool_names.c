@@ -20,7 +20,8 @@ static const tool_name sorts[] = {{"full", NGRID_SORT_FULL},
                                   {"incremental", NGRID_SORT_INCREMENTAL}};
 static const tool_name integrators[] = {{"euler", NGRID_INTEGRATOR_EULER},
                                         {"symplectic", NGRID_INTEGRATOR_SYMPLECTIC_EULER},
-                                        {"verlet", NGRID_INTEGRATOR_VERLET}};
+                                        {"verlet", NGRID_INTEGRATOR_VERLET},
+                                        {"position", NGRID_INTEGRATOR_POSITION}};
 static const tool_name lattices[] = {{"auto", NGRID_LATTICE_AUTO}, {"cubic", NGRID_LATTICE_CUBIC}};
 
 const tool_names tool_scenes = {scenes, COUNT_OF(scenes)};

@@ -19,7 +19,7 @@ typedef struct tool_names {
 
 extern const tool_names tool_scenes;      /* NGRID_SCENE_*: paper|random|clustered|dam */
 extern const tool_names tool_sorts;       /* NGRID_SORT_*: full|incremental */
-extern const tool_names tool_integrators; /* NGRID_INTEGRATOR_*: euler|symplectic|verlet */
+extern const tool_names tool_integrators; /* NGRID_INTEGRATOR_*: euler|symplectic|verlet|position */
 extern const tool_names tool_lattices;    /* NGRID_LATTICE_*: auto|cubic */
 
 /* The name of value in t; "?" for a value without one. */
