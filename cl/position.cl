@@ -39,7 +39,7 @@ inline float4 position_closest(float4 rel_pos, float4 rel_vel, ngridi_physics P)
 /* Whether that approach comes within 2R + POSITION_MARGIN R. */
 inline int position_may_touch(float4 closest, ngridi_physics P) {
     float reach = (2.0f + POSITION_MARGIN) * P.radius;
-    if (SHAPE(P) == SHAPE_BOX) return boxes_within(closest, reach);
+    if (SHAPE(P) == NGRIDI_SHAPE_BOX) return boxes_within(closest, reach);
     return dot_dims(closest, closest) < reach * reach;
 }
 
@@ -265,7 +265,7 @@ __kernel void ngrid_position_predict(__global const float4 *pos, __global float4
  * position then): then along rel0, so that it is pushed back, not through. */
 inline float position_separation(float4 rel, float4 rel0, uint id_a, uint id_b, float4 *n,
                                  ngridi_physics P) {
-    if (SHAPE(P) == SHAPE_BOX) {
+    if (SHAPE(P) == NGRIDI_SHAPE_BOX) {
         float dist;
         float4 rel_n = dot_dims(rel, rel0) > 0.0f ? rel : rel0;
         /* Boxes: the axis of least overlap of the (unflipped) offset. */
