@@ -259,9 +259,9 @@ static void write_whole(const char *path, const char *text, size_t len, const ch
     fclose(f);
 }
 
-static const char *const kernel_files[] = {"physics.cl",      "ngrid_sort.cl",
-                                           "ngrid_gather.cl", "ngrid_gather_rows.cl",
-                                           "hash.cl",         "metrics.cl"};
+static const char *const kernel_files[] = {
+    "physics.cl", "ngrid_sort.cl", "ngrid_gather.cl", "ngrid_gather_rows.cl",
+    "hash.cl",    "metrics.cl",    "position.cl"};
 #define KERNEL_FILES (sizeof kernel_files / sizeof kernel_files[0])
 #define BROKEN_LINE "\n__kernel void ngrid_broken_on_purpose(void) { this is not OpenCL C }\n"
 
@@ -468,6 +468,7 @@ static void test_rejections_keep_state(void **state) {
             {NGRID_PARAM_BOX_MAX, -1.0},
             {NGRID_PARAM_BOX_MAX, -0.999},
             {NGRID_PARAM_MAX_SPEED, -1e-30},
+            {NGRID_PARAM_COMPLIANCE, -1e-30},
             {NGRID_PARAM_METHOD, 1.0}, /* an integer parameter */
             {199, 0.0},
             {200 + NGRIDI_FPARAMS, 0.0},
@@ -495,7 +496,8 @@ static void test_rejections_keep_state(void **state) {
             {NGRID_PARAM_TIMINGS, -1},
             {NGRID_PARAM_TIME_STEP, 1}, /* a float parameter */
             {99, 1},
-            {110, 1}, /* unassigned, between two that are */
+            {NGRID_PARAM_SOLVER_ITERATIONS, 0},
+            {NGRID_PARAM_SOLVER_ITERATIONS, 257},
             {100 + NGRIDI_IPARAMS, 1},
         };
         for (size_t i = 0; i < sizeof bad_i / sizeof bad_i[0]; i++) {
