@@ -155,12 +155,16 @@ def test_table1_and_pareto():
         check(int(row["samples"]) >= 2, f"table1: samples {row['samples']}")
     rows = bench("pareto", "--particles", "512", "--warmup", "10", "--steps", "3", "--tail", "0",
                  "--sample-every", "5", "-q")
-    check(len(rows) == 20, f"pareto: {len(rows)} rows, want 1 + 18 + 1")
+    check(len(rows) == 26, f"pareto: {len(rows)} rows, want 1 + 18 + 1 + 3 x 2")
     for row in rows:
         check_run_long(row, f"pareto {row['method']} r={row['radius_cells']} {row['sort']}")
-    fixed = rows[1:-1]
+    fixed = rows[1:19]
     check(all(r["recall_target"] in ("0", "") for r in fixed), "pareto: fixed rows at target 0")
     check(rows[0]["method"] == "ug", "pareto: the exact reference row first")
+    # The other integrators beside euler (the default): the library's setting and the exact one.
+    others = [(r["integrator"], r["method"]) for r in rows[20:]]
+    want = [(i, m) for i in ("symplectic", "verlet", "position") for m in ("ng", "ug")]
+    check(others == want, f"pareto: integrator rows {others}, want {want}")
 
 
 def test_track():
