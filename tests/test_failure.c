@@ -503,6 +503,7 @@ static void test_rejections_keep_state(void **state) {
             {NGRID_PARAM_BOX_MAX, -1.0},
             {NGRID_PARAM_BOX_MAX, -0.999},
             {NGRID_PARAM_MAX_SPEED, -1e-30},
+            {NGRID_PARAM_COMPLIANCE, -1e-30},
             {NGRID_PARAM_METHOD, 1.0}, /* an integer parameter */
             {199, 0.0},
             {200 + NGRIDI_FPARAMS, 0.0},
@@ -530,7 +531,8 @@ static void test_rejections_keep_state(void **state) {
             {NGRID_PARAM_TIMINGS, -1},
             {NGRID_PARAM_TIME_STEP, 1}, /* a float parameter */
             {99, 1},
-            {110, 1}, /* unassigned, between two that are */
+            {NGRID_PARAM_SOLVER_ITERATIONS, 0},
+            {NGRID_PARAM_SOLVER_ITERATIONS, 257},
             {100 + NGRIDI_IPARAMS, 1},
         };
         for (size_t i = 0; i < sizeof bad_i / sizeof bad_i[0]; i++) {
