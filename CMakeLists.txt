@@ -77,7 +77,7 @@ add_custom_command(
 
 set(NGRID_LIB_SOURCES
     src/error.c src/context.c src/program.c src/device.c src/state.c src/variant.c src/sim.c src/params.c src/ngrid_sort.c src/ngrid_method.c
-    src/hash_method.c src/brute_method.c src/method.c src/metrics.c src/position.c
+    src/hash_method.c src/brute_method.c src/method.c src/metrics.c src/position.c src/position_list.c
     src/scenes.c src/reference.c src/lattice.c src/recall_check.c src/search_cost.c src/window.c
     src/completion.c
     ${NGRID_EMBEDDED_C})

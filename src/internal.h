@@ -504,14 +504,17 @@ void ngridi_completion_release(ngrid_sim *sim);
 /* One NGRID_INTEGRATOR_POSITION step of st: the method's list, predict,
  * NGRID_PARAM_SOLVER_ITERATIONS Jacobi iterations, finalize. */
 int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method);
+void ngridi_position_release(ngrid_sim *sim);
+/* Test hook: partners the lists dropped past their capacity since creation. */
+int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped);
+
+/* ---- the position solver's partner lists (position_list.c) ---- */
+
 /* Sets a list kernel's first arguments (pos, vel, list, list_len, counts,
  * overflow, cap); *arg is the next one's index. */
 int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel k, cl_uint *arg);
 /* Enqueues the fastest record's speed into *out (a one-float buffer). */
 int ngridi_position_max_speed(ngrid_sim *sim, const ngridi_state *st, cl_mem *out);
-void ngridi_position_release(ngrid_sim *sim);
-/* Test hook: partners the lists dropped past their capacity since creation. */
-int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped);
 
 /* ---- scenes (scenes.c) ---- */
 
