@@ -31,14 +31,6 @@ static const char *metric_name(int metric) {
     return metric >= 1 && metric <= 7 ? names[metric] : "unknown";
 }
 
-static void set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t v) {
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, param, v));
-}
-
-static void set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double v) {
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, param, v));
-}
-
 static double measure(ngrid_context *ctx, ngrid_sim *sim, int metric) {
     double value = NAN;
     int status = ngrid_sim_measure(sim, metric, &value);
@@ -69,7 +61,7 @@ static double check_recall_loaded(ngrid_context *ctx, uint32_t n, uint32_t dims,
     snprintf(what, sizeof what, "recall n=%u dims=%u r=%u scene=%d", (unsigned)n, (unsigned)dims,
              (unsigned)r, scene);
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, r);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, r);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, scene, 3 + n + r));
     const float radius = ngt_radius(sim);
     float *pos = ngt_alloc(sizeof(float) * n * dims);
@@ -128,9 +120,9 @@ static void check_recall_running(ngrid_context *ctx, uint32_t n, uint32_t dims, 
     snprintf(what, sizeof what, "running recall n=%u dims=%u method=%d sort=%d", (unsigned)n,
              (unsigned)dims, method, sort);
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 1);
-    set_i(ctx, sim, NGRID_PARAM_SORT, sort);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SORT, sort);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_CLUSTERED, 7 + n));
     const float radius = ngt_radius(sim);
     float *pos = ngt_alloc(sizeof(float) * n * dims);
@@ -177,16 +169,16 @@ static void test_recall_running(void **state) {
  * v = 0 + F), so the impulses of the method and of the uniform grid can be
  * read back and the force error computed on the CPU in double. */
 static void impulse_physics(ngrid_context *ctx, ngrid_sim *sim) {
-    set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, 0.0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, 0.0);
 }
 
 static void step_impulses(ngrid_context *ctx, ngrid_sim *sim, int method, uint32_t n,
                           const float *pos, float *scratch, float *impulse) {
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
     NGT_OK(ctx, ngrid_sim_step(sim, 1));
     NGT_OK(ctx, ngrid_sim_read_state(sim, scratch, impulse, n));
@@ -200,8 +192,8 @@ static void check_force_error(ngrid_context *ctx, uint32_t n, uint32_t dims, int
     const size_t k = (size_t)n * dims;
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     impulse_physics(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, r);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, r);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, scene, 11 + n + r));
     float *pos = ngt_alloc(sizeof(float) * k), *scratch = ngt_alloc(sizeof(float) * k);
     float *f_m = ngt_alloc(sizeof(float) * k), *f_ug = ngt_alloc(sizeof(float) * k);
@@ -297,10 +289,10 @@ static void check_energies(ngrid_context *ctx, uint32_t n, uint32_t dims, int me
              method);
     const double g[3] = {0.0011, -0.0003, dims == 3 ? -0.0007 : 0.0};
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, g[0]);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, g[1]);
-    if (dims == 3) set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, g[2]);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, g[0]);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, g[1]);
+    if (dims == 3) ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, g[2]);
     float *pos = ngt_alloc(sizeof(float) * n * dims), *vel = ngt_alloc(sizeof(float) * n * dims);
     /* Written: positions in one octant so -g.p keeps one sign on the whole. */
     ngt_random_state(17 + n + dims, n, dims, 0.05f, 0.95f, 0.05f, pos, vel);
@@ -369,9 +361,9 @@ static void check_escaped(ngrid_context *ctx, uint32_t n, uint32_t dims, float l
     snprintf(what, sizeof what, "escaped n=%u dims=%u box [%g, %g]", (unsigned)n, (unsigned)dims,
              (double)lo, (double)hi);
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
-    set_f(ctx, sim, NGRID_PARAM_BOX_MIN, lo);
-    set_f(ctx, sim, NGRID_PARAM_BOX_MAX, hi);
+    ngt_set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, lo);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, hi);
     const size_t k = (size_t)n * dims;
     float *pos = ngt_alloc(sizeof(float) * k), *vel = ngt_alloc(sizeof(float) * k);
     const float margin = 0.01f * (hi - lo);
@@ -408,7 +400,7 @@ static void check_escaped(ngrid_context *ctx, uint32_t n, uint32_t dims, float l
     expect_count(ctx, sim, what, NGRID_METRIC_ESCAPED, moved);
 
     /* Walls: nothing stays out. */
-    set_i(ctx, sim, NGRID_PARAM_WALLS, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_WALLS, 1);
     NGT_OK(ctx, ngrid_sim_step(sim, 2));
     NGT_OK(ctx, ngrid_sim_read_state(sim, pos, vel, n));
     assert_int_equal(cpu_escaped(pos, n, dims, lo, hi), 0);
@@ -445,10 +437,10 @@ static void check_nonfinite(ngrid_context *ctx, uint32_t n, uint32_t dims) {
      * longest time step and a few isolated particles at 3e38 per axis step
      * to +-inf in one step (v*dt overflows; v itself stays finite). The
      * others sit on a sparse lattice, far from them and each other. */
-    set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_WALLS, 0);
     double lo_dt, hi_dt;
     NGT_OK(ctx, ngrid_param_bounds(NGRID_PARAM_TIME_STEP, &lo_dt, &hi_dt));
-    set_f(ctx, sim, NGRID_PARAM_TIME_STEP, hi_dt);
+    ngt_set_f(ctx, sim, NGRID_PARAM_TIME_STEP, hi_dt);
     uint32_t side = 1;
     while ((dims == 3 ? side * side * side : side * side) < n)
         side++;
@@ -535,9 +527,9 @@ static void check_penetration(ngrid_context *ctx, uint32_t n, uint32_t dims, int
     snprintf(what, sizeof what, "penetration n=%u dims=%u method=%d shape=%d %s", (unsigned)n,
              (unsigned)dims, method, shape, running ? "running" : "written");
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_i(ctx, sim, NGRID_PARAM_SHAPE, shape);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SHAPE, shape);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 1);
     const float radius = ngt_radius(sim);
     double radius_param;
     NGT_OK(ctx, ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, &radius_param));
@@ -639,9 +631,9 @@ typedef struct method_config {
 static ngrid_sim *config_sim(ngrid_context *ctx, const method_config *c, uint32_t n,
                              uint32_t dims) {
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, c->method);
-    set_i(ctx, sim, NGRID_PARAM_SORT, c->sort);
-    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, c->integrator);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, c->method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SORT, c->sort);
+    ngt_set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, c->integrator);
     return sim;
 }
 
@@ -740,7 +732,7 @@ static void check_no_contacts(ngrid_context *ctx, uint32_t dims, int method) {
     snprintf(what, sizeof what, "no contacts dims=%u method=%d", (unsigned)dims, method);
     const uint32_t n = 1000;
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
     const float radius = ngt_radius(sim);
     float *pos = ngt_alloc(sizeof(float) * n * dims);
     /* A lattice of spacing 5R, far apart. */
@@ -795,9 +787,9 @@ static void test_zero_exact_force(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 1000, dims = 3;
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_f(ctx, sim, NGRID_PARAM_SPRING, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SPRING, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.0);
     float *pos = ngt_alloc(sizeof(float) * n * dims);
     ngt_dense_positions(n, dims, ngt_radius(sim), 4.0, 3, pos);
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));

@@ -25,20 +25,6 @@
 
 #include "internal.h"
 
-static void set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t v) {
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, param, v));
-}
-
-static void set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double v) {
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, param, v));
-}
-
-static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
-    double v = NAN;
-    NGT_OK(ctx, ngrid_sim_measure(sim, which, &v));
-    return v;
-}
-
 static const char *method_name(int method) { return ngrid_method_name(method); }
 
 /* A sim on POSITION with the sample's material in physical units (its
@@ -49,20 +35,20 @@ static const char *method_name(int method) { return ngrid_method_name(method); }
  * runs repeat bit for bit. */
 static ngrid_sim *position_sim(ngrid_context *ctx, uint32_t n, uint32_t dims, int method) {
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
-    set_f(ctx, sim, NGRID_PARAM_RECALL_TARGET, 0.99);
-    set_i(ctx, sim, NGRID_PARAM_LEAST_COST, 0);
-    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_POSITION);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_f(ctx, sim, NGRID_PARAM_SPRING, 1.0);
-    set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.04);
-    set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.2);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_RECALL_TARGET, 0.99);
+    ngt_set_i(ctx, sim, NGRID_PARAM_LEAST_COST, 0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_POSITION);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SPRING, 1.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.04);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.2);
     return sim;
 }
 
 static void expect_sound(ngrid_context *ctx, ngrid_sim *sim, const char *what, int step) {
-    double nonfinite = metric(ctx, sim, NGRID_METRIC_NONFINITE);
-    double escaped = metric(ctx, sim, NGRID_METRIC_ESCAPED);
+    double nonfinite = ngt_metric(ctx, sim, NGRID_METRIC_NONFINITE);
+    double escaped = ngt_metric(ctx, sim, NGRID_METRIC_ESCAPED);
     if (nonfinite != 0.0 || escaped != 0.0)
         fail_msg("%s, step %d: NONFINITE %g, ESCAPED %g", what, step, nonfinite, escaped);
 }
@@ -75,7 +61,7 @@ static double watch_penetration(ngrid_context *ctx, ngrid_sim *sim, int steps, i
     for (int s = every; s <= steps; s += every) {
         NGT_OK(ctx, ngrid_sim_step(sim, (uint32_t)every));
         expect_sound(ctx, sim, what, s);
-        double pen = metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
+        double pen = ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
         if (pen > worst) worst = pen;
         if (!(pen < limit))
             fail_msg("%s, step %d: max penetration %.4f R (limit %.3g R)", what, s, pen, limit);
@@ -115,7 +101,7 @@ static void test_resting_stack(void **state) {
         const uint32_t n = dims == 3 ? 16 : 256;
         for (size_t m = 0; m < sizeof methods / sizeof methods[0] - (dims == 2); m++) {
             ngrid_sim *sim = position_sim(ctx, n, dims, methods[m]);
-            set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+            ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
             float radius = ngt_radius(sim);
             float *pos = ngt_alloc(sizeof(float) * n * dims);
             stack_positions(dims, n, radius, pos);
@@ -140,8 +126,8 @@ static void test_head_on_impact(void **state) {
     for (uint32_t dims = 2; dims <= 3; dims++) {
         for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
             ngrid_sim *sim = position_sim(ctx, 2, dims, methods[m]);
-            set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
-            set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+            ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+            ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
             float radius = ngt_radius(sim);
             double dt = 0.5;
             float speed = (float)(IMPACT_SPEED * 2.0 * radius / dt);
@@ -189,17 +175,17 @@ static void test_head_on_impact(void **state) {
 /* x of both particles and their x velocities after PAIR_TIME. */
 static void pair_run(ngrid_context *ctx, int integrator, double dt, double out[4]) {
     ngrid_sim *sim = ngt_sim_create(ctx, 2, 3);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
-    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, integrator);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_BRUTE_FORCE);
-    set_i(ctx, sim, NGRID_PARAM_SOLVER_ITERATIONS, 16);
-    set_f(ctx, sim, NGRID_PARAM_TIME_STEP, dt);
-    set_f(ctx, sim, NGRID_PARAM_SPRING, PAIR_SPRING);
-    set_f(ctx, sim, NGRID_PARAM_COMPLIANCE, 1.0 / PAIR_SPRING);
-    set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, integrator);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_BRUTE_FORCE);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SOLVER_ITERATIONS, 16);
+    ngt_set_f(ctx, sim, NGRID_PARAM_TIME_STEP, dt);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SPRING, PAIR_SPRING);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COMPLIANCE, 1.0 / PAIR_SPRING);
+    ngt_set_f(ctx, sim, NGRID_PARAM_DAMPING, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SHEAR, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     float radius = ngt_radius(sim);
     float pos[6] = {-radius - 0.002f, 0, 0, radius + 0.002f, 0, 0};
     float vel[6] = {(float)PAIR_SPEED, 0, 0, -(float)PAIR_SPEED, 0, 0};
@@ -252,12 +238,12 @@ static void test_pair_agrees_with_explicit(void **state) {
 /* The box ngrid-bench stress runs the 4,096 paper scene in (its scaled
  * box: [-b, b], b = 16 * 2R = 0.5, the collider scaled by b). */
 static void scaled_box(ngrid_context *ctx, ngrid_sim *sim) {
-    set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -0.5);
-    set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 0.5);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -0.6);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.4);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.4);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.1);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -0.5);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 0.5);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -0.6);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.4);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.4);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.1);
 }
 
 /* The stress rows' targets, short, on the exact uniform grid (the stress
@@ -270,13 +256,13 @@ static void test_stress_rows_short(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
     scaled_box(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
     watch_penetration(ctx, sim, 1000, 5, 0.1, "long run, 3D paper, 4096, ug");
     ngrid_sim_destroy(sim);
     sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
     scaled_box(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_DAM, 1));
     watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ug");
     ngrid_sim_destroy(sim);
@@ -286,7 +272,7 @@ static void test_stress_rows_short(void **state) {
 
 static uint64_t run_hash(ngrid_context *ctx, uint32_t dims) {
     ngrid_sim *sim = position_sim(ctx, 1024, dims, NGRID_METHOD_NEIGHBORHOOD_GRID);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     NGT_OK(ctx, ngrid_sim_step(sim, 100));
     size_t k = (size_t)1024 * dims;
@@ -308,7 +294,7 @@ static void test_overflow_counted(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     /* A normal pile drops nothing. */
     ngrid_sim *sim = position_sim(ctx, 1024, 3, NGRID_METHOD_BRUTE_FORCE);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_step(sim, 20));
     uint32_t dropped = 1;
     NGT_OK(ctx, ngridi_position_overflow(sim, &dropped));
@@ -319,7 +305,7 @@ static void test_overflow_counted(void **state) {
         pos[i] = 0.0f;
     ngrid_sim_destroy(sim);
     sim = position_sim(ctx, 64, 3, NGRID_METHOD_BRUTE_FORCE);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, 64));
     NGT_OK(ctx, ngrid_sim_step(sim, 1));
     NGT_OK(ctx, ngridi_position_overflow(sim, &dropped));
@@ -335,7 +321,7 @@ static void test_overflow_counted(void **state) {
 static void test_bad_input(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = position_sim(ctx, 256, 3, NGRID_METHOD_NEIGHBORHOOD_GRID);
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_step(sim, 5));
     size_t k = 256 * 3;
     float *before = ngt_alloc(2 * k * sizeof(float)), *after = ngt_alloc(2 * k * sizeof(float));

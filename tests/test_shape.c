@@ -189,12 +189,6 @@ static void test_gather_odd_shapes_equals_brute(void **state) {
     }
 }
 
-static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
-    double v = 0.0;
-    NGT_OK(ctx, ngrid_sim_measure(sim, which, &v));
-    return v;
-}
-
 /* A 3D sim of n particles holding recall target `target` with windows only
  * (LEAST_COST 0: no switch to the uniform grid for cost, runs repeat). */
 static ngrid_sim *window_sim(ngrid_context *ctx, uint32_t n, double target) {
@@ -217,12 +211,12 @@ static void test_collapse_holds_recall_target(void **state) {
     NGT_OK(ctx, ngrid_sim_lattice_shape(sim, start));
     assert_int_equal(start[0] * start[1] * start[2], n); /* a 16^3 block: 16x16x16 */
     /* The load checked already: the radius is chosen before the first step. */
-    assert_true(metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) >= 0.99);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) >= 0.99);
     double worst = 1.0;
     for (int s = 0; s < 30; s++) {
         NGT_OK(ctx, ngrid_sim_step(sim, 20));
-        double recall = metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL);
-        double estimate = metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE);
+        double recall = ngt_metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL);
+        double estimate = ngt_metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE);
         assert_true(estimate >= 0.0 && estimate <= 1.0);
         assert_true(fabs(estimate - recall) < 0.02);
         worst = recall < worst ? recall : worst;
@@ -247,12 +241,12 @@ static void test_fallback_and_fixed_radius(void **state) {
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_CLUSTERED, 5));
     NGT_OK(ctx, ngrid_sim_step(sim, 40));
     /* Dense blobs in a 31-cell lattice: some contact lies past r = 8. */
-    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) > 0.0);
-    assert_true(metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) == 1.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) > 0.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) == 1.0);
     /* Every step either found every sampled contact or fell back. */
-    assert_true(metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) == 1.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_RECALL_ESTIMATE) == 1.0);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_CLUSTERED, 5));
-    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
 
     NGT_OK(ctx, ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 0.0));
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 1));
@@ -260,7 +254,7 @@ static void test_fallback_and_fixed_radius(void **state) {
     int64_t radius = 0;
     NGT_OK(ctx, ngrid_sim_get_param_i(sim, NGRID_PARAM_NG_RADIUS, &radius));
     assert_int_equal(radius, 1);
-    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
     /* Bad input leaves everything as it was. */
     NGT_EXPECT(ctx, NGRID_ERR_INVALID_ARG,
                ngrid_sim_set_param_f(sim, NGRID_PARAM_RECALL_TARGET, 1.5));
@@ -435,10 +429,10 @@ static void test_least_cost(void **state) {
     assert_int_equal(least, 1); /* the default */
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
     NGT_OK(ctx, ngrid_sim_step(sim, 40));
-    assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) >= 10.0);
+    assert_true(ngt_metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) >= 10.0);
     for (int s = 0; s < 10; s++) {
         NGT_OK(ctx, ngrid_sim_step(sim, 20));
-        assert_true(metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) >= 0.99);
+        assert_true(ngt_metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL) >= 0.99);
     }
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_LEAST_COST, 0));
     for (int run = 0; run < 2; run++) {
@@ -446,7 +440,7 @@ static void test_least_cost(void **state) {
         NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 2));
         NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 3));
         NGT_OK(ctx, ngrid_sim_step(sim, 200));
-        assert_true(metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
+        assert_true(ngt_metric(ctx, sim, NGRID_METRIC_FALLBACK_STEPS) == 0.0);
         NGT_OK(ctx, ngrid_sim_read_state(sim, run ? b : a, NULL, n));
     }
     assert_memory_equal(a, b, sizeof(float) * n * 3);

@@ -32,30 +32,16 @@ static const int INTEGRATORS[] = {NGRID_INTEGRATOR_EULER, NGRID_INTEGRATOR_SYMPL
                                   NGRID_INTEGRATOR_VERLET};
 static const char *const INTEGRATOR_NAMES[] = {"?", "euler", "symplectic", "verlet"};
 
-static void set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t v) {
-    NGT_OK(ctx, ngrid_sim_set_param_i(sim, param, v));
-}
-
-static void set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double v) {
-    NGT_OK(ctx, ngrid_sim_set_param_f(sim, param, v));
-}
-
-static double metric(ngrid_context *ctx, ngrid_sim *sim, int which) {
-    double v = NAN;
-    NGT_OK(ctx, ngrid_sim_measure(sim, which, &v));
-    return v;
-}
-
 /* Contact parameters given in physical form (accelerations), mapped for the
  * integrator at time step dt: EULER takes them times dt (ngrid.h). */
 static void set_contact(ngrid_context *ctx, ngrid_sim *sim, int integrator, double dt,
                         double spring, double damping, double shear) {
     double scale = integrator == NGRID_INTEGRATOR_EULER ? dt : 1.0;
-    set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, integrator);
-    set_f(ctx, sim, NGRID_PARAM_TIME_STEP, dt);
-    set_f(ctx, sim, NGRID_PARAM_SPRING, spring * scale);
-    set_f(ctx, sim, NGRID_PARAM_DAMPING, damping * scale);
-    set_f(ctx, sim, NGRID_PARAM_SHEAR, shear * scale);
+    ngt_set_i(ctx, sim, NGRID_PARAM_INTEGRATOR, integrator);
+    ngt_set_f(ctx, sim, NGRID_PARAM_TIME_STEP, dt);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SPRING, spring * scale);
+    ngt_set_f(ctx, sim, NGRID_PARAM_DAMPING, damping * scale);
+    ngt_set_f(ctx, sim, NGRID_PARAM_SHEAR, shear * scale);
 }
 
 /* The sample's parameters (EULER at dt 0.5) in the integrator's form. */
@@ -66,10 +52,10 @@ static void sample_contact(ngrid_context *ctx, ngrid_sim *sim, int integrator) {
 /* Sets parameters on the generic kernels, then specializes once: no build
  * for every intermediate feature set. */
 static void begin_config(ngrid_context *ctx, ngrid_sim *sim) {
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 0);
 }
 static void end_config(ngrid_context *ctx, ngrid_sim *sim) {
-    set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
 }
 
 /* ---- stress ---- */
@@ -79,8 +65,8 @@ static void end_config(ngrid_context *ctx, ngrid_sim *sim) {
 static void expect_sound(ngrid_context *ctx, ngrid_sim *sim, const char *what, int step) {
     const uint32_t n = sim->particle_count, dims = sim->dims;
     const size_t k = (size_t)n * dims;
-    double nonfinite = metric(ctx, sim, NGRID_METRIC_NONFINITE);
-    double escaped = metric(ctx, sim, NGRID_METRIC_ESCAPED);
+    double nonfinite = ngt_metric(ctx, sim, NGRID_METRIC_NONFINITE);
+    double escaped = ngt_metric(ctx, sim, NGRID_METRIC_ESCAPED);
     if (nonfinite != 0.0 || escaped != 0.0)
         fail_msg("%s, step %d: NONFINITE %g, ESCAPED %g", what, step, nonfinite, escaped);
     double lo = 0.0, hi = 0.0;
@@ -114,25 +100,25 @@ static int check_long_run(ngrid_context *ctx, uint32_t n, uint32_t dims, int met
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     begin_config(ctx, sim);
     sample_contact(ctx, sim, integrator);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, radius);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, radius);
     end_config(ctx, sim);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
-    const double e0 = metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
+    const double e0 = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
     double worst_pen = 0.0, worst_e = -INFINITY;
     int failed = 0;
     for (int s = 50; s <= 400 && !failed; s += 50) {
         NGT_OK(ctx, ngrid_sim_step(sim, 50));
         expect_sound(ctx, sim, what, s);
-        double pen = metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
-        double e = metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
+        double pen = ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
+        double e = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
         worst_pen = fmax(worst_pen, pen);
         worst_e = fmax(worst_e, e);
         if (!(pen < pen_limit) || !(e <= e0 + energy_limit * fabs(e0))) {
             print_error("%s, step %d: max penetration %.4g R (limit < %g), total energy %.9g "
                         "vs start %.9g (%+.3g%%, limit %+g%%); contact recall %.4f\n",
                         what, s, pen, pen_limit, e, e0, 100.0 * (e - e0) / fabs(e0),
-                        100.0 * energy_limit, metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL));
+                        100.0 * energy_limit, ngt_metric(ctx, sim, NGRID_METRIC_CONTACT_RECALL));
             failed = 1;
         }
     }
@@ -248,17 +234,17 @@ static void check_compression(ngrid_context *ctx, uint32_t dims, int integrator)
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     begin_config(ctx, sim);
     sample_contact(ctx, sim, integrator);
-    set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, dims == 3 ? 0.04 : 0.01);
+    ngt_set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, dims == 3 ? 0.04 : 0.01);
     end_config(ctx, sim);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_RANDOM, 3));
     for (int stage = 1; stage <= 10; stage++) {
-        set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -1.0 + 0.05 * stage);
-        set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 1.0 - 0.05 * stage);
+        ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -1.0 + 0.05 * stage);
+        ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 1.0 - 0.05 * stage);
         NGT_OK(ctx, ngrid_sim_step(sim, 30));
         expect_sound(ctx, sim, what, 30 * stage);
     }
     print_message("%s: box [-0.5, 0.5] after 300 steps, sound; max penetration %.3f R\n", what,
-                  metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION));
+                  ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION));
     ngrid_sim_destroy(sim);
 }
 
@@ -340,8 +326,8 @@ static void test_write_rejects_nonfinite(void **state) {
     for (int t = 0; t < 2; t++) {
         sim[t] = ngt_sim_create(ctx, n, dims);
         begin_config(ctx, sim[t]);
-        set_i(ctx, sim[t], NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_VERLET);
-        set_i(ctx, sim[t], NGRID_PARAM_SORT, NGRID_SORT_INCREMENTAL);
+        ngt_set_i(ctx, sim[t], NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_VERLET);
+        ngt_set_i(ctx, sim[t], NGRID_PARAM_SORT, NGRID_SORT_INCREMENTAL);
         end_config(ctx, sim[t]);
         NGT_OK(ctx, ngrid_sim_write_state(sim[t], pos, vel, n));
         NGT_OK(ctx, ngrid_sim_step(sim[t], 5));
@@ -455,13 +441,13 @@ static void device_solve(ngrid_context *ctx, const model *m, int integrator, con
     ngrid_sim *sim = ngt_sim_create(ctx, m->n, m->dims);
     begin_config(ctx, sim);
     set_contact(ctx, sim, integrator, t_end / steps, m->spring, m->damping, m->shear);
-    set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, m->radius);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, m->gravity[0]);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, m->gravity[1]);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, m->dims == 3 ? m->gravity[2] : 0.0);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0);
-    set_f(ctx, sim, NGRID_PARAM_BOUNDARY_DAMPING, m->boundary_damping);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 8); /* n <= 64: every pair a candidate */
+    ngt_set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, m->radius);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, m->gravity[0]);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, m->gravity[1]);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, m->dims == 3 ? m->gravity[2] : 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOUNDARY_DAMPING, m->boundary_damping);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, 8); /* n <= 64: every pair a candidate */
     end_config(ctx, sim);
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos0, vel0, m->n));
     NGT_OK(ctx, ngrid_sim_step(sim, steps));
@@ -588,10 +574,10 @@ static void check_energy(ngrid_context *ctx, uint32_t n, uint32_t dims, int meth
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     const double g[3] = {0.0004, -0.0011, 0.0007};
     begin_config(ctx, sim);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, g[0]);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, g[1]);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, g[2]);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, g[0]);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, g[1]);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, g[2]);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
     end_config(ctx, sim);
     float *pos = ngt_alloc(sizeof(float) * k), *vel = ngt_alloc(sizeof(float) * k);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 8));
@@ -612,8 +598,8 @@ static void check_energy(ngrid_context *ctx, uint32_t n, uint32_t dims, int meth
             pot -= gp;
             scale += 0.5 * v2 + fabs(gp);
         }
-        double dev_kin = metric(ctx, sim, NGRID_METRIC_KINETIC_ENERGY);
-        double dev_tot = metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
+        double dev_kin = ngt_metric(ctx, sim, NGRID_METRIC_KINETIC_ENERGY);
+        double dev_tot = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
         snprintf(what, sizeof what, "energy, n %u, dims %u, method %d, after %d steps", (unsigned)n,
                  (unsigned)dims, method, steps);
         /* Per-particle values in float, partial sums in float per
@@ -655,9 +641,9 @@ static double chain_run(ngrid_context *ctx, int method, int integrator, double *
     const double radius = 2.0 / (2.0 + 1.8 * (n - 1)); /* the row spans [-1, 1] */
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     begin_config(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_METHOD, method);
-    set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, radius);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, method);
+    ngt_set_f(ctx, sim, NGRID_PARAM_PARTICLE_RADIUS, radius);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
     set_contact(ctx, sim, integrator, dt, spring, 0.02 / 0.5, 0.1 / 0.5);
     end_config(ctx, sim);
     float pos[32], vel[32] = {0};
@@ -671,7 +657,7 @@ static double chain_run(ngrid_context *ctx, int method, int integrator, double *
     double peak = 0.0;
     for (int step = 0; step < 400; step += 10) {
         NGT_OK(ctx, ngrid_sim_step(sim, 10));
-        double kinetic = metric(ctx, sim, NGRID_METRIC_KINETIC_ENERGY);
+        double kinetic = ngt_metric(ctx, sim, NGRID_METRIC_KINETIC_ENERGY);
         if (!isfinite(kinetic)) {
             peak = INFINITY;
             break;
@@ -727,19 +713,19 @@ static void check_reference(ngrid_context *ctx, const ref_case *rc) {
     ngrid_sim *sim = ngt_sim_create(ctx, n, dims);
     const float radius = ngt_radius(sim);
     begin_config(ctx, sim);
-    set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, rc->r);
-    set_i(ctx, sim, NGRID_PARAM_SHAPE, rc->shape);
+    ngt_set_i(ctx, sim, NGRID_PARAM_NG_RADIUS, rc->r);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SHAPE, rc->shape);
     sample_contact(ctx, sim, rc->integrator);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, 0.0007);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, -0.003);
-    set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, 0.0011);
-    set_f(ctx, sim, NGRID_PARAM_ATTRACTION, 0.01);
-    set_f(ctx, sim, NGRID_PARAM_GLOBAL_DAMPING, 0.99);
-    set_f(ctx, sim, NGRID_PARAM_MAX_SPEED, dims == 3 ? 0.03 : 0.0);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, 0.003);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.002);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.001);
-    set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 3.0 * radius);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_X, 0.0007);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, -0.003);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Z, 0.0011);
+    ngt_set_f(ctx, sim, NGRID_PARAM_ATTRACTION, 0.01);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GLOBAL_DAMPING, 0.99);
+    ngt_set_f(ctx, sim, NGRID_PARAM_MAX_SPEED, dims == 3 ? 0.03 : 0.0);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, 0.003);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.002);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.001);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 3.0 * radius);
     end_config(ctx, sim);
 
     /* A dense cube around the collider; every 8th particle at a wall,

@@ -177,3 +177,17 @@ void *ngt_alloc(size_t bytes) {
     if (p == NULL) fail_msg("out of host memory (%zu bytes)", bytes);
     return p;
 }
+
+void ngt_set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t value) {
+    NGT_OK(ctx, ngrid_sim_set_param_i(sim, param, value));
+}
+
+void ngt_set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double value) {
+    NGT_OK(ctx, ngrid_sim_set_param_f(sim, param, value));
+}
+
+double ngt_metric(ngrid_context *ctx, ngrid_sim *sim, int metric) {
+    double value = NAN;
+    NGT_OK(ctx, ngrid_sim_measure(sim, metric, &value));
+    return value;
+}

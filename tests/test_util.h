@@ -28,6 +28,11 @@ ngrid_context *ngt_ctx(void **state);
 
 /* Creates a sim or fails the test with the status and ngrid_context_errmsg. */
 ngrid_sim *ngt_sim_create(ngrid_context *ctx, uint32_t n, uint32_t dims);
+/* Sets a parameter, failing the test (with the library's message) if refused. */
+void ngt_set_i(ngrid_context *ctx, ngrid_sim *sim, int param, int64_t value);
+void ngt_set_f(ngrid_context *ctx, ngrid_sim *sim, int param, double value);
+/* A metric of the sim's state, failing the test if the call fails. */
+double ngt_metric(ngrid_context *ctx, ngrid_sim *sim, int metric);
 
 /* Fails the test unless status == expected, printing both statuses, the call
  * text and the context's message. */
