@@ -178,8 +178,8 @@ __kernel void ngrid_position_list_cells(__global const float4 *pos, __global con
                                         __global uint *list, __global uint *list_len,
                                         __global uint *counts, __global uint *overflow, uint cap,
                                         __global const uint *cell_first,
-                                        __global const float *max_speed, uint records, ngridi_grid G,
-                                        ngridi_physics P) {
+                                        __global const float *max_speed, uint records,
+                                        ngridi_grid G, ngridi_physics P) {
     uint i = get_global_id(0);
     if (i >= records) return;
     float4 p = pos[i];

@@ -1,7 +1,8 @@
 /* The search methods as one table (method.c), in the spirit of Box2D's
  * contact register: each method is one file exporting one descriptor, and
  * the sim, the metrics and the public names iterate the table. A new method
- * is its file and one line in method.c's table. */
+ * is its file, its line in method.c's table and its extern here, and its id
+ * (ngrid.h, NGRIDI_METHOD_LAST); nothing else names methods. */
 #ifndef NGRID_METHOD_H
 #define NGRID_METHOD_H
 

@@ -383,15 +383,13 @@ int ngrid_sim_step(ngrid_sim *sim, uint32_t steps) {
             sim->check.timed_method = ngridi_search_method(sim);
             memcpy(sim->check.timed_window, sim->window, sizeof sim->window);
         }
-        int status;
-        if (sim->iparam[NGRID_PARAM_INTEGRATOR - 100] == NGRID_INTEGRATOR_POSITION) {
-            status = ngridi_position_step(sim, &sim->state, ngridi_search_method(sim));
-            sim->check.timing = 0;
-        } else {
-            status = ngridi_method_search(sim, &sim->state, ngridi_search_method(sim));
-            sim->check.timing = 0;
-            if (status == NGRID_OK) status = integrate(sim);
-        }
+        /* The position solver integrates in its own kernels. */
+        int position = sim->iparam[NGRID_PARAM_INTEGRATOR - 100] == NGRID_INTEGRATOR_POSITION;
+        int searched = ngridi_search_method(sim);
+        int status = position ? ngridi_position_step(sim, &sim->state, searched)
+                              : ngridi_method_search(sim, &sim->state, searched);
+        sim->check.timing = 0;
+        if (status == NGRID_OK && !position) status = integrate(sim);
         sim->recording = 0;
         if (status != NGRID_OK) return status;
         sim->steps_done++;
