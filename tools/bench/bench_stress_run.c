@@ -210,13 +210,15 @@ static void watch_add(struct watch *w, const struct sample *x, int step, const s
         w->first = *x;
         w->max_energy = x->energy;
         w->max_nonfinite = w->max_escaped = 0;
-        w->max_penetration = x->penetration;
+        w->max_penetration = 0;
     }
     w->last = *x;
     w->steps_run = step;
     if (x->nonfinite > w->max_nonfinite) w->max_nonfinite = x->nonfinite;
     if (x->escaped > w->max_escaped) w->max_escaped = x->escaped;
-    if (!(x->penetration <= w->max_penetration)) {
+    /* The start's overlap (a random scene's, all particles at one point) is
+     * the scene's, not the integrator's: penetration counts from step 1. */
+    if (step > 0 && !(x->penetration <= w->max_penetration)) {
         w->max_penetration = x->penetration;
         w->max_penetration_step = step;
     }
@@ -232,7 +234,7 @@ static void watch_add(struct watch *w, const struct sample *x, int step, const s
     } else if (x->escaped > 0) {
         snprintf(w->reason, sizeof(w->reason), "%.0f escaped at step %d", x->escaped, step);
         w->failed = 1;
-    } else if (c->max_penetration > 0 && !(x->penetration < c->max_penetration)) {
+    } else if (step > 0 && c->max_penetration > 0 && !(x->penetration < c->max_penetration)) {
         snprintf(w->reason, sizeof(w->reason), "penetration %.3g R at step %d (limit %g R)",
                  x->penetration, step, c->max_penetration);
         w->failed = 1;
@@ -265,9 +267,9 @@ static int watch_sample(ngrid_sim *sim, int step, const struct criteria *c,
 
 /* Steps sim `steps` times, sampling at 0, every --sample-every steps and at
  * the end; stops early when the criteria say so or a sample is non-finite. */
-static int run_watched(struct stress *st, ngrid_sim *sim, int steps, const struct criteria *c,
-                       const struct run_hooks *hooks, struct watch *w, char *what, size_t cap) {
-    const int every = st->opt->sample_every;
+static int run_watched(struct stress *st, ngrid_sim *sim, int steps, int every,
+                       const struct criteria *c, const struct run_hooks *hooks, struct watch *w,
+                       char *what, size_t cap) {
     struct sample x;
     int done = 0, status;
     memset(w, 0, sizeof(*w));
@@ -369,7 +371,8 @@ int stress_watched_run(struct stress *st, const struct stress_run *run, bench_co
     char what[128] = "";
     int status = stress_open_run(st, run, cfg, su, &sim);
     if (status != NGRID_OK) return status;
-    status = run_watched(st, sim, steps, c, hooks, w, what, sizeof(what));
+    status = run_watched(st, sim, steps, su->sample_every > 0 ? su->sample_every : st->opt->sample_every,
+                         c, hooks, w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, run, status, what);
         return status;
