@@ -14,6 +14,12 @@ static const char stress_columns[] =
     "scenario,integrator,dims,particles,steps,time_step,result,nonfinite,escaped,max_penetration,"
     "energy_drift,detail,method,radius_cells,sort,passes";
 
+/* long_run's margin above the converged run's peak penetration for the
+ * explicit integrators (R): see data/bench/NOTES.md, "Fair long-run
+ * criteria", for why this much. */
+#define LONG_RUN_MARGIN 0.25
+#define LONG_RUN_MARGIN_TEXT "0.25"
+
 /* The criteria are the stability issue's; the set-up's integrator and time
  * step are the run's (0.5, the library's default, but for dt_sweep's). */
 static const struct stress_scenario scenarios[] = {
@@ -22,10 +28,13 @@ static const struct stress_scenario scenarios[] = {
      .steps = STRESS_STEPS_LONG,
      .runs = 1,
      .per_integrator = 1,
-     .criteria = {.max_penetration = 0.5, .energy_rise = 0.01},
+     .criteria = {.energy_rise = 0.01},
      .position_max_penetration = 0.1,
+     .converged_margin = LONG_RUN_MARGIN,
      .run = stress_long_run,
-     .help = "paper scene, --long-steps steps: penetration < 0.5 R (position:\n"
+     .help = "paper scene, --long-steps steps: penetration below the converged\n"
+             "                    run's peak + " LONG_RUN_MARGIN_TEXT " R (the same scene and physics at dt/8 over the\n"
+             "                    first 4,000 steps' time, sampled at the same instants; position:\n"
              "                    < 0.1 R) and total energy <= E_0 + 1% of |E_0| at every sample"},
     {.name = "dt_sweep",
      .scene = NGRID_SCENE_PAPER,

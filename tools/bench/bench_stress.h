@@ -38,6 +38,7 @@ struct stress_setup {
     int fill_final_box;      /* compression: R so the lattice just fills the half-width box */
     int coincident;          /* every particle at the box centre */
     double injection;        /* > 0: random positions, this fast (times 2R/dt) */
+    int sample_every;        /* > 0: steps between samples, instead of --sample-every */
     double radius_used;      /* out: the particle radius */
     double box_min, box_max; /* out: the box */
 };
@@ -58,6 +59,10 @@ struct stress_scenario {
     /* > 0: NGRID_INTEGRATOR_POSITION's penetration limit, where it never
      * lets particles pass through and the explicit ones are not judged. */
     double position_max_penetration;
+    /* > 0: the explicit integrators' penetration limit is the same scene's
+     * converged run's (dt / CONVERGED_DT_DIVISOR, same physics) plus this
+     * margin (R), instead of criteria.max_penetration. */
+    double converged_margin;
     struct stress_setup setup; /* the flags; integrator and dt are the run's */
     void (*run)(struct stress *st, const struct stress_run *run);
     const char *help; /* --help's lines, continuation lines indented 20 */

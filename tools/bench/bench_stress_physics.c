@@ -35,18 +35,61 @@ static const char *judged(const struct stress_run *run, char *text, size_t cap) 
     return text;
 }
 
+/* The converged run of long_run's explicit integrators: the same scene and
+ * physics at dt / CONVERGED_DT_DIVISOR, over the simulated time of the
+ * first CONVERGED_STEPS steps (or all of a shorter run), sampled at the same
+ * instants. Its peak penetration is what the physics itself reaches. */
+#define CONVERGED_DT_DIVISOR 8
+#define CONVERGED_STEPS 4000
+
+/* The converged run's peak penetration (R), in *peak, at *peak_time time
+ * units, *sound 0 when it had non-finite or escaped particles; a negative
+ * status when it was not produced (reported). */
+static int converged_peak(struct stress *st, const struct stress_run *run, double *peak,
+                          double *peak_time, int *sound) {
+    const struct criteria none = {0};
+    bench_config cfg = run->cfg;
+    struct stress_setup su = run->su;
+    struct watch w;
+    const int steps = run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS;
+    int status;
+    su.dt = run->su.dt / CONVERGED_DT_DIVISOR;
+    su.sample_every = st->opt->sample_every * CONVERGED_DT_DIVISOR;
+    status = stress_watched_run(st, run, &cfg, &su, steps * CONVERGED_DT_DIVISOR, &none, NULL, &w);
+    if (status != NGRID_OK) return status;
+    *peak = w.max_penetration;
+    *peak_time = w.max_penetration_step * su.dt;
+    *sound = !w.failed;
+    return NGRID_OK;
+}
+
 void stress_long_run(struct stress *st, const struct stress_run *run) {
-    const struct criteria *c = &run->criteria;
+    struct stress_run judged = *run;
+    const struct criteria *c = &judged.criteria;
     struct stress_setup su = run->su;
     struct watch w;
     struct stress_row r;
+    char reference[200] = "";
+    double peak = 0.0, peak_time = 0.0;
 
-    if (stress_watched_scenario(st, run, &su, NULL, &w, &r) != NGRID_OK) return;
+    if (run->sc->converged_margin > 0 && run->su.integrator != NGRID_INTEGRATOR_POSITION) {
+        int sound = 1;
+        if (converged_peak(st, run, &peak, &peak_time, &sound) != NGRID_OK) return;
+        judged.criteria.max_penetration = peak + run->sc->converged_margin;
+        snprintf(reference, sizeof(reference),
+                 "converged run (dt %g, %d steps%s) peak %.3g R at t %g + margin %g R; ",
+                 run->su.dt / CONVERGED_DT_DIVISOR,
+                 (run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS) *
+                     CONVERGED_DT_DIVISOR,
+                 sound ? "" : ", NOT SOUND: non-finite or escaped", peak,
+                 peak_time, run->sc->converged_margin);
+    }
+    if (stress_watched_scenario(st, &judged, &su, NULL, &w, &r) != NGRID_OK) return;
     snprintf(r.detail, sizeof(r.detail),
-             "%s%spaper scene; max penetration %.3g R at step %d (limit < %g R); energy max "
+             "%s%spaper scene; max penetration %.3g R at step %d (%slimit < %.3g R); energy max "
              "%+.3g%% of |E0| at step %d (limit +%g%%), end %+.3g%%; sampled every %d steps",
              w.failed ? w.reason : "", w.failed ? "; " : "", w.max_penetration,
-             w.max_penetration_step, c->max_penetration,
+             w.max_penetration_step, reference, c->max_penetration,
              100.0 * stress_relative_change(w.first.energy, w.max_energy), w.max_energy_step,
              100.0 * c->energy_rise, 100.0 * r.drift, st->opt->sample_every);
     stress_row_done(st, &r);
