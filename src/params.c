@@ -38,7 +38,8 @@ static const param_info PARAMS[] = {
     {NGRID_PARAM_BOUNDARY_DAMPING, "BOUNDARY_DAMPING", 0, -1, 0, -0.5, -0.5},
     {NGRID_PARAM_GLOBAL_DAMPING, "GLOBAL_DAMPING", 0, 0, 1, 1, 1},
     {NGRID_PARAM_GRAVITY_X, "GRAVITY_X", 0, -100, 100, 0, 0},
-    {NGRID_PARAM_GRAVITY_Y, "GRAVITY_Y", 0, -100, 100, -0.0003, -0.0003},
+    /* 2D: weak enough that the default pile holds (ngrid.h, "Defaults") */
+    {NGRID_PARAM_GRAVITY_Y, "GRAVITY_Y", 0, -100, 100, -0.0003, -1e-7},
     {NGRID_PARAM_GRAVITY_Z, "GRAVITY_Z", 0, -100, 100, 0, 0},
     {NGRID_PARAM_BOX_MIN, "BOX_MIN", 0, -1e4, 1e4, -1, -1},
     {NGRID_PARAM_BOX_MAX, "BOX_MAX", 0, -1e4, 1e4, 1, 1},

@@ -10,6 +10,8 @@
  *   to half its width: nobody escapes, finite); high-speed injection (5 x
  *   2R/dt into the walls and into each other: the same); write_state
  *   rejects NaN/Inf and leaves every bit of the state as it was.
+ * - The 2D defaults hold the default paper scene's resting pile (1,024 and
+ *   4,096 particles, 6,000 steps, exact contacts) below 0.1 R of overlap.
  * - Convergence: the three integrators (EULER with its parameters = the
  *   physical ones * dt, the header's mapping) reach the same positions after
  *   the same time T as dt = T/N shrinks, on a two-particle head-on collision
@@ -145,12 +147,10 @@ static void test_long_run_exact(void **state) {
  * few contacts while the pile settles (recall 0.93-0.99 in 3D), and a missed
  * contact lets two particles overlap by 1-2 R before the grid sees them, so
  * issue 6's penetration bound (< 0.5 R) holds only with exact contacts
- * (test_long_run_exact). In 2D the default radius 1/512 under the sample's
- * stiffness crushes a 32-layer column (static overlap about 5 R) whatever
- * the method. A missed contact found late also pushes energy in (up to +2%
- * over 400 steps at 512 particles). What must hold here: finite, nothing
- * escaped; penetration and energy are printed (and reported by
- * ngrid-bench stress). */
+ * (test_long_run_exact). In 2D, at the 2D default gravity, 400 steps are
+ * the block's first fall (test_resting_pile_2d holds the pile). A missed contact found late also
+ * pushes energy in (up to +2% over 400 steps at 512 particles). What must hold here: finite,
+ * nothing escaped; penetration and energy are printed (and reported by ngrid-bench stress). */
 static void test_long_run_paper(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     int failed = 0;
@@ -161,6 +161,38 @@ static void test_long_run_paper(void **state) {
         failed += check_long_run(ctx, 1024, 2, NGRID_METHOD_NEIGHBORHOOD_GRID, INTEGRATORS[i], 2,
                                  INFINITY, INFINITY);
     if (failed) fail_msg("%d of 6 long runs failed", failed);
+}
+
+/* The 2D defaults hold the default paper scene's resting pile: every
+ * parameter at its 2D default (EULER, R = 1/512, the 2D gravity), exact
+ * contacts, 6,000 steps (the block falls, settles and rests): sound, and
+ * the max penetration below RESTING_PILE_2D_LIMIT at every sample. The
+ * sample's 3D gravity gave 2 R here (the pile crushed), ngrid.h says why. */
+#define RESTING_PILE_2D_LIMIT 0.1
+static void test_resting_pile_2d(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    static const uint32_t counts[] = {1024, 4096};
+    for (size_t c = 0; c < 2; c++) {
+        char what[64];
+        snprintf(what, sizeof what, "2D resting pile, n %u", (unsigned)counts[c]);
+        ngrid_sim *sim = ngt_sim_create(ctx, counts[c], 2);
+        ngt_set_i(ctx, sim, NGRID_PARAM_METHOD, NGRID_METHOD_UNIFORM_GRID);
+        NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+        double worst = 0.0;
+        int worst_step = 0;
+        for (int s = 200; s <= 6000; s += 200) {
+            NGT_OK(ctx, ngrid_sim_step(sim, 200));
+            expect_sound(ctx, sim, what, s);
+            double pen = ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
+            if (pen > worst) worst = pen, worst_step = s;
+        }
+        if (!(worst < RESTING_PILE_2D_LIMIT))
+            fail_msg("%s: max penetration %.4g R at step %d (limit < %g R)", what, worst,
+                     worst_step, RESTING_PILE_2D_LIMIT);
+        print_message("%s: 6000 steps sound, max penetration %.4f R at step %d\n", what, worst,
+                      worst_step);
+        ngrid_sim_destroy(sim);
+    }
 }
 
 /* Smallest distance between two particles (0: two share a position). */
@@ -868,6 +900,7 @@ int main(void) {
         cmocka_unit_test(test_write_rejects_nonfinite),
         cmocka_unit_test(test_long_run_exact),
         cmocka_unit_test(test_long_run_paper),
+        cmocka_unit_test(test_resting_pile_2d),
         cmocka_unit_test(test_coincident),
         cmocka_unit_test(test_compression),
         cmocka_unit_test(test_injection),

@@ -166,7 +166,23 @@ NGRID_API const char *ngrid_method_name(int method);
     2 /* axis-aligned, half-size R: normal along the axis of least                                 \
          overlap, overlap = 2R - |relPos| on that axis */
 
-/* Parameters. Integer ones (set/get_param_i) are 1xx, float ones 2xx. */
+/* Parameters. Integer ones (set/get_param_i) are 1xx, float ones 2xx.
+ *
+ * Defaults: the NVIDIA particles sample's (TIME_STEP 0.5, SPRING 0.5,
+ * DAMPING 0.02, SHEAR 0.1, BOUNDARY_DAMPING -0.5, the [-1, 1] box). Two
+ * differ by dims. PARTICLE_RADIUS: 1/64 in 3D, 1/512 in 2D, so that 262,144
+ * particles fill the box either way. GRAVITY_Y: -0.0003 in 3D, -1e-7 in 2D.
+ * Why: under EULER a resting pile H particles high presses its foot
+ * together in proportion to H*|g|*dt/SPRING (over R: in radii), and SPRING
+ * cannot rise (EULER is stable to about 2*c*SPRING < 4, c = 6 neighbours in
+ * a packed 2D pile). At R = 1/512 the sample's gravity crushes the 2D piles
+ * (2 R of overlap, particles through each other, from 1,024 particles up);
+ * -1e-7 holds the default paper scene's pile at every sweep size,
+ * 1,024..262,144: at most 0.29 R while the lattice settles, 0.18 R at rest
+ * at 262,144 (0.02-0.07 R up to 65,536). The price: a 2D scene falls about
+ * 55 times slower than at -0.0003. In 3D the sample's value stands (the
+ * paper's physics), though its 262,144 pile in the full box, where
+ * H*|g|*dt/SPRING is 1.2 R, is past what the spring holds. */
 #define NGRID_PARAM_METHOD 100
 #define NGRID_PARAM_NG_RADIUS 101 /* extended Moore radius r, 1..8 */
 #define NGRID_PARAM_SORT 102

@@ -293,7 +293,7 @@ class Simulation:
     boundary_damping = _FloatParam("BOUNDARY_DAMPING", "velocity factor at a wall (default -0.5)")
     global_damping = _FloatParam("GLOBAL_DAMPING", "velocity factor per step (default 1)")
     gravity_x = _FloatParam("GRAVITY_X", "gravity, x (default 0)")
-    gravity_y = _FloatParam("GRAVITY_Y", "gravity, y (default -0.0003)")
+    gravity_y = _FloatParam("GRAVITY_Y", "gravity, y (default -0.0003 in 3D, -1e-7 in 2D)")
     gravity_z = _FloatParam("GRAVITY_Z", "gravity, z (default 0)")
     box_min = _FloatParam("BOX_MIN", "the box's lower bound on every axis (default -1)")
     box_max = _FloatParam("BOX_MAX", "the box's upper bound on every axis (default 1)")
