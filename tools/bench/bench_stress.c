@@ -32,10 +32,12 @@ static const struct stress_scenario scenarios[] = {
      .position_max_penetration = 0.1,
      .converged_margin = LONG_RUN_MARGIN,
      .run = stress_long_run,
-     .help = "paper scene, --long-steps steps: penetration below the converged\n"
-             "                    run's peak + " LONG_RUN_MARGIN_TEXT " R (the same scene and physics at dt/8 over the\n"
-             "                    first 4,000 steps' time, sampled at the same instants; position:\n"
-             "                    < 0.1 R) and total energy <= E_0 + 1% of |E_0| at every sample"},
+     .help =
+         "paper scene, --long-steps steps: penetration below the converged\n"
+         "                    run's peak + " LONG_RUN_MARGIN_TEXT
+         " R (the same scene and physics at dt/8 over the\n"
+         "                    first 4,000 steps' time, sampled at the same instants; position:\n"
+         "                    < 0.1 R) and total energy <= E_0 + 1% of |E_0| at every sample"},
     {.name = "dt_sweep",
      .scene = NGRID_SCENE_PAPER,
      .steps = STRESS_STEPS_SWEEP,
@@ -88,11 +90,14 @@ static const struct stress_scenario scenarios[] = {
      .per_integrator = 1,
      .criteria = {.recall_tolerance = 0.005},
      .position_max_penetration = 0.25,
+     .setup = {.gravity_as_3d = 1},
      .run = stress_dam,
      .help = "the dam on ng with the incremental sort beside the full sort,\n"
-             "                    1,000 steps: recall within 0.005 of the full sort's at every\n"
-             "                    sample; when it falls behind, detail says how many passes\n"
-             "                    (doubling, up to 16) keep up (position: penetration < 0.25 R)"},
+             "                    1,000 steps, gravity the 3D default's in radii (2D: -0.0003 /\n"
+             "                    8, so the column falls as in 3D): recall within 0.005 of the\n"
+             "                    full sort's at every sample; when it falls behind, detail says\n"
+             "                    how many passes (doubling, up to 16) keep up (position:\n"
+             "                    penetration < 0.25 R)"},
     {.name = "nan_state",
      .scene = NGRID_SCENE_PAPER,
      .steps = 10 /* before the bad writes, and after */,

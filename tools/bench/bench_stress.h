@@ -35,6 +35,10 @@ struct stress_setup {
     int integrator;
     double dt;
     int no_gravity;
+    /* gravity y the 3D default's in radii per step (-0.0003 at R = 1/64):
+     * the dam then falls alike in 2D, where the 2D default gravity, 3,000
+     * times weaker, barely moves it in 1,000 steps */
+    int gravity_as_3d;
     int fill_final_box;      /* compression: R so the lattice just fills the half-width box */
     int coincident;          /* every particle at the box centre */
     double injection;        /* > 0: random positions, this fast (times 2R/dt) */

@@ -81,8 +81,8 @@ void stress_long_run(struct stress *st, const struct stress_run *run) {
                  run->su.dt / CONVERGED_DT_DIVISOR,
                  (run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS) *
                      CONVERGED_DT_DIVISOR,
-                 sound ? "" : ", NOT SOUND: non-finite or escaped", peak,
-                 peak_time, run->sc->converged_margin);
+                 sound ? "" : ", NOT SOUND: non-finite or escaped", peak, peak_time,
+                 run->sc->converged_margin);
     }
     if (stress_watched_scenario(st, &judged, &su, NULL, &w, &r) != NGRID_OK) return;
     snprintf(r.detail, sizeof(r.detail),

@@ -143,6 +143,10 @@ static int write_special_state(ngrid_sim *sim, struct stress_setup *su, uint32_t
     return status;
 }
 
+/* The library's 3D defaults of GRAVITY_Y and PARTICLE_RADIUS (ngrid.h). */
+#define GRAVITY_3D_DEFAULT (-0.0003)
+#define RADIUS_3D_DEFAULT (1.0 / 64.0)
+
 static int prepare(ngrid_sim *sim, void *user, char *what, size_t cap) {
     struct stress_hook *hu = user;
     struct stress_setup *su = hu->su;
@@ -175,6 +179,10 @@ static int prepare(ngrid_sim *sim, void *user, char *what, size_t cap) {
         status = ngrid_sim_get_param_f(sim, NGRID_PARAM_PARTICLE_RADIUS, &su->radius_used);
         if (status != NGRID_OK) snprintf(what, cap, "reading the particle radius");
     }
+    if (status == NGRID_OK && su->gravity_as_3d)
+        status = stress_set_f(sim, NGRID_PARAM_GRAVITY_Y,
+                              GRAVITY_3D_DEFAULT * su->radius_used / RADIUS_3D_DEFAULT, "gravity y",
+                              what, cap);
     if (status == NGRID_OK && (su->coincident || su->injection > 0))
         status = write_special_state(sim, su, hu->particles, hu->dims, what, cap);
     return status;
@@ -371,8 +379,9 @@ int stress_watched_run(struct stress *st, const struct stress_run *run, bench_co
     char what[128] = "";
     int status = stress_open_run(st, run, cfg, su, &sim);
     if (status != NGRID_OK) return status;
-    status = run_watched(st, sim, steps, su->sample_every > 0 ? su->sample_every : st->opt->sample_every,
-                         c, hooks, w, what, sizeof(what));
+    status =
+        run_watched(st, sim, steps, su->sample_every > 0 ? su->sample_every : st->opt->sample_every,
+                    c, hooks, w, what, sizeof(what));
     if (status != NGRID_OK) {
         stress_run_failed(st, sim, run, status, what);
         return status;
