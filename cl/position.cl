@@ -315,6 +315,13 @@ inline float4 position_bounds(float4 x, uint id, ngridi_physics P) {
  * correction, times 2 (1 for a level pair, or without gravity): a logistic
  * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
  * minus it, so the pair's corrections still sum to the projection. */
+/* position_free: a record this close to the collider's surface (squared
+ * distance over the squared reach) lies on it. */
+#define POSITION_ON_SURFACE 1.0001f
+/* The smallest weight of a pair worth projecting: below it both pushes
+ * are all but blocked, and 1 / w would blow the free remainder up. */
+#define POSITION_MIN_WEIGHT 0.05f
+
 #ifndef POSITION_SHOCK
 #define POSITION_SHOCK 3.0f
 #endif
@@ -323,6 +330,28 @@ inline float position_share(float4 a, float4 b, ngridi_physics P) {
     float4 g = dims_mask((float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f));
     float up = -dot_dims(dims_mask(a - b), g) / sqrt(dot_dims(g, g)); /* a above b */
     return 2.0f / (1.0f + exp(-POSITION_SHOCK * up / (2.0f * P.radius)));
+}
+
+/* The share of a unit push d that record y can take: 1 less the squares
+ * of d's components into a wall y lies on (or past), and into the
+ * collider when y lies on its surface: position_bounds undoes those. */
+inline float position_free(float4 y, float4 d, ngridi_physics P) {
+    float free = dot_dims(d, d);
+    if (HAS_WALLS(P)) {
+        float hi = P.box_max - P.radius, lo = P.box_min + P.radius;
+        if ((y.x >= hi && d.x > 0.0f) || (y.x <= lo && d.x < 0.0f)) free -= d.x * d.x;
+        if ((y.y >= hi && d.y > 0.0f) || (y.y <= lo && d.y < 0.0f)) free -= d.y * d.y;
+#if NG_DIMS == 3
+        if ((y.z >= hi && d.z > 0.0f) || (y.z <= lo && d.z < 0.0f)) free -= d.z * d.z;
+#endif
+    }
+    if (HAS_COLLIDER(P)) {
+        float4 out = dims_mask(y - (float4)(P.collider[0], P.collider[1], P.collider[2], 0.0f));
+        float reach = P.radius + P.collider[3], d2 = dot_dims(out, out);
+        float into = dot_dims(out, d);
+        if (d2 <= reach * reach * POSITION_ON_SURFACE && into < 0.0f) free -= into * into / d2;
+    }
+    return fmax(free, 0.0f);
 }
 
 /* One Jacobi iteration: pred_in -> pred_out. compliance_dt2 is alpha / dt^2;
@@ -354,11 +383,17 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         float violation = d - contact; /* C: < 0 overlapping */
         if (violation >= 0.0f && lam == 0.0f) continue;
         /* XPBD: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~), with
-         * w_a + w_b = 2 (unit masses) split by height (shock propagation). */
-        float next =
-            fmax(lam + (-violation - compliance_dt2 * lam) / (2.0f + compliance_dt2), 0.0f);
+         * w_a + w_b = 2 (unit masses) split by height (shock propagation),
+         * less the part of each push a wall or the collider blocks: a pair
+         * pressed onto one is then separated by the free particle alone,
+         * instead of losing the blocked one's share each iteration (under
+         * a ceiling the upper one's share is ~1.9 of 2). */
+        float share = position_share(x, q, P);
+        float w = share * position_free(x, -n, P) + (2.0f - share) * position_free(q, n, P);
+        if (!(w > POSITION_MIN_WEIGHT)) continue;
+        float next = fmax(lam + (-violation - compliance_dt2 * lam) / (w + compliance_dt2), 0.0f);
         lambda[e] = next;
-        correction -= n * ((next - lam) * position_share(x, q, P));
+        correction -= n * ((next - lam) * share);
         active++;
     }
     /* Averaged and over-relaxed, never beyond the full correction: a lone

@@ -13,6 +13,9 @@
  * - The stress rows' short versions: the 3D paper scene's long run
  *   (penetration < 0.1 R) and the dam (< 0.25 R), 0 non-finite and 0
  *   escaped.
+ * - A pair at rest pressed onto the ceiling or under the collider (the
+ *   upper one on the surface, the lower overlapping it by 1 R) is apart
+ *   within 0.05 R after one step: the blocked share goes to the free one.
  * - Same input, same bits; the list's overflow is counted, not hidden.
  * - Bad input: SOLVER_ITERATIONS outside 1..256 and a negative COMPLIANCE
  *   are rejected with a message, and nothing changes. */
@@ -158,6 +161,47 @@ static void test_head_on_impact(void **state) {
             }
             printf("  %s: apart by %.3f R after 20 steps, vx %.3g / %.3g\n", what,
                    (double)((pos[dims] - pos[0]) / radius), (double)vel[0], (double)vel[dims]);
+            ngrid_sim_destroy(sim);
+        }
+    }
+}
+
+/* ---- a pair pressed onto a wall or the collider ---- */
+
+#define PRESSED_OVERLAP 1.0 /* R, at the start */
+#define PRESSED_LIMIT 0.05  /* R, after one step */
+
+/* Two particles at rest, one on a surface and the other overlapping it by
+ * PRESSED_OVERLAP on the far side, in line with gravity: under the ceiling,
+ * and under the collider. Shock propagation gives the upper one ~1.9 of
+ * the pair's 2 shares, which the surface blocks, so the lower one must
+ * take the whole correction: one step separates them. */
+static void test_pressed_on_surface(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    for (uint32_t dims = 2; dims <= 3; dims++) {
+        for (int surface = 0; surface < 2; surface++) {
+            ngrid_sim *sim = position_sim(ctx, 2, dims, NGRID_METHOD_BRUTE_FORCE);
+            float radius = ngt_radius(sim);
+            double top = 0.0, centre[3] = {0.0, 0.0, 0.0}, collider_radius = 0.0;
+            NGT_OK(ctx, ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, &top));
+            top -= radius; /* the ceiling's contact height */
+            if (surface == 1) {
+                /* The collider where the box leaves room below it. */
+                collider_radius = 0.1;
+                ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, centre[0]);
+                ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, centre[1]);
+                ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, centre[2]);
+                ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, collider_radius);
+                top = centre[1] - collider_radius - radius;
+            }
+            float pos[6] = {0};
+            pos[1] = (float)top;
+            pos[dims + 1] = (float)(top - (2.0 - PRESSED_OVERLAP) * radius);
+            NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, 2));
+            char what[64];
+            snprintf(what, sizeof what, "pressed under the %s, %uD",
+                     surface ? "collider" : "ceiling", (unsigned)dims);
+            watch_penetration(ctx, sim, 1, 1, PRESSED_LIMIT, what);
             ngrid_sim_destroy(sim);
         }
     }
@@ -369,7 +413,7 @@ int main(void) {
         cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_deterministic),
         cmocka_unit_test(test_overflow_counted),  cmocka_unit_test(test_pair_agrees_with_explicit),
         cmocka_unit_test(test_head_on_impact),    cmocka_unit_test(test_resting_stack),
-        cmocka_unit_test(test_stress_rows_short),
+        cmocka_unit_test(test_stress_rows_short), cmocka_unit_test(test_pressed_on_surface),
     };
     return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);
 }
