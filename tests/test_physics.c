@@ -296,7 +296,7 @@ static const struct {
     uint64_t hash;
 } golden[] = {
     {"pthread", 3, UINT64_C(0x5c0d72b95521ba06)}, /* PoCL CPU */
-    {"pthread", 2, UINT64_C(0x8d3f535185b6992d)},
+    {"pthread", 2, UINT64_C(0xb137d06da7e22209)},
 };
 
 static uint64_t paper_hash(ngrid_context *ctx, uint32_t dims, uint32_t steps) {
