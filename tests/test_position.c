@@ -16,6 +16,9 @@
  * - A pair at rest pressed onto the ceiling or under the collider (the
  *   upper one on the surface, the lower overlapping it by 1 R) is apart
  *   within 0.05 R after one step: the blocked share goes to the free one.
+ * - Listed once per step, the lists hold the pairs touching at the step's
+ *   end (the 3D paper collapse: all of them on the uniform grid, all but
+ *   0.1% on the neighborhood grid).
  * - Same input, same bits; the list's overflow is counted, not hidden.
  * - Bad input: SOLVER_ITERATIONS outside 1..256 and a negative COMPLIANCE
  *   are rejected with a message, and nothing changes. */
@@ -312,6 +315,96 @@ static void test_stress_rows_short(void **state) {
     ngrid_sim_destroy(sim);
 }
 
+/* ---- listing once per step ---- */
+
+/* Of the pairs touching (d < 2R) at the end of a sampled step, how many
+ * were not in that step's list (record i's or j's); *touching gets the
+ * count. Reads the records and the lists the step left on the device. */
+static long unlisted_contacts(ngrid_context *ctx, ngrid_sim *sim, long *touching) {
+    const uint32_t cells = sim->cells, cap = sim->position.cap, n = sim->particle_count;
+    const uint32_t dims = sim->dims;
+    const double radius = ngt_radius(sim);
+    float *rec = ngt_alloc((size_t)cells * 4 * sizeof(float));
+    uint32_t *list = ngt_alloc((size_t)cells * cap * sizeof(uint32_t));
+    uint32_t *len = ngt_alloc((size_t)cells * sizeof(uint32_t));
+    const ngridi_state *st = &sim->state;
+    assert_int_equal(clEnqueueReadBuffer(ctx->queue, st->pos[st->cur], CL_TRUE, 0,
+                                         (size_t)cells * 4 * sizeof(float), rec, 0, NULL, NULL),
+                     CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(ctx->queue, sim->position.list, CL_TRUE, 0,
+                                         (size_t)cells * cap * sizeof(uint32_t), list, 0, NULL,
+                                         NULL),
+                     CL_SUCCESS);
+    assert_int_equal(clEnqueueReadBuffer(ctx->queue, sim->position.list_len, CL_TRUE, 0,
+                                         (size_t)cells * sizeof(uint32_t), len, 0, NULL, NULL),
+                     CL_SUCCESS);
+    long missed = 0;
+    *touching = 0;
+    for (uint32_t i = 0; i < cells; i++) {
+        uint32_t id_i;
+        memcpy(&id_i, &rec[(size_t)i * 4 + 3], sizeof id_i);
+        if (id_i >= n) continue;
+        for (uint32_t j = i + 1; j < cells; j++) {
+            uint32_t id_j;
+            memcpy(&id_j, &rec[(size_t)j * 4 + 3], sizeof id_j);
+            if (id_j >= n) continue;
+            double d2 = 0.0;
+            for (uint32_t a = 0; a < dims; a++) {
+                double d = (double)rec[(size_t)j * 4 + a] - (double)rec[(size_t)i * 4 + a];
+                d2 += d * d;
+            }
+            if (d2 >= 4.0 * radius * radius) continue;
+            int listed = 0;
+            for (uint32_t k = 0; k < len[i] && !listed; k++)
+                listed = list[(size_t)i * cap + k] == j;
+            for (uint32_t k = 0; k < len[j] && !listed; k++)
+                listed = list[(size_t)j * cap + k] == i;
+            (*touching)++;
+            missed += !listed;
+        }
+    }
+    free(rec);
+    free(list);
+    free(len);
+    return missed;
+}
+
+/* The 3D paper block's collapse, 4,096 particles: listed once per step
+ * from the step's start, the uniform grid's lists hold every pair touching
+ * at the step's end; the neighborhood grid's (its window and completion)
+ * all but LISTED_NG_MISS_MAX of them (measured: 0 of 46,208 here, where
+ * the collapse runs on its exact completion; 15 of 100,808 over 300 steps
+ * with least cost on: pairs its window had not seen). */
+#define LISTED_STEPS 150
+#define LISTED_EVERY 15
+#define LISTED_NG_MISS_MAX 1e-3
+static void test_listed_once_per_step(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const int methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_NEIGHBORHOOD_GRID};
+    for (size_t m = 0; m < 2; m++) {
+        ngrid_sim *sim = position_sim(ctx, 4096, 3, methods[m]);
+        scaled_box(ctx, sim);
+        ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+        NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+        long touching = 0, missed = 0;
+        for (int s = LISTED_EVERY; s <= LISTED_STEPS; s += LISTED_EVERY) {
+            NGT_OK(ctx, ngrid_sim_step(sim, LISTED_EVERY));
+            long here = 0;
+            missed += unlisted_contacts(ctx, sim, &here);
+            touching += here;
+        }
+        printf("  listed once per step, %s: %ld of %ld touching pairs not listed\n",
+               method_name(methods[m]), missed, touching);
+        assert_true(touching > 0);
+        if (methods[m] == NGRID_METHOD_UNIFORM_GRID && missed != 0)
+            fail_msg("uniform grid: %ld of %ld touching pairs were not listed", missed, touching);
+        if (!((double)missed <= LISTED_NG_MISS_MAX * (double)touching))
+            fail_msg("%s: %ld of %ld touching pairs not listed (limit %g of them)",
+                     method_name(methods[m]), missed, touching, LISTED_NG_MISS_MAX);
+        ngrid_sim_destroy(sim);
+    }
+}
+
 /* ---- determinism and the list's overflow ---- */
 
 static uint64_t run_hash(ngrid_context *ctx, uint32_t dims) {
@@ -410,10 +503,11 @@ static void test_bad_input(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_deterministic),
-        cmocka_unit_test(test_overflow_counted),  cmocka_unit_test(test_pair_agrees_with_explicit),
-        cmocka_unit_test(test_head_on_impact),    cmocka_unit_test(test_resting_stack),
-        cmocka_unit_test(test_stress_rows_short), cmocka_unit_test(test_pressed_on_surface),
+        cmocka_unit_test(test_bad_input),          cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_overflow_counted),   cmocka_unit_test(test_pair_agrees_with_explicit),
+        cmocka_unit_test(test_head_on_impact),     cmocka_unit_test(test_resting_stack),
+        cmocka_unit_test(test_stress_rows_short),  cmocka_unit_test(test_listed_once_per_step),
+        cmocka_unit_test(test_pressed_on_surface),
     };
     return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);
 }
