@@ -226,12 +226,14 @@ void bench_stress_help(void) {
            "  nonfinite, escaped (particles outside the box) and max_penetration (R) are the\n"
            "  largest sampled, energy_drift = (E_end - E_0) / |E_0| (total energy, unit masses).\n"
            "  Metrics are sampled at step 0, every --sample-every steps and at the end; every\n"
-           "  row requires 0 non-finite and 0 escaped at every sample. Physics: EULER takes the\n"
-           "  library's impulse-form defaults (spring 0.5, damping 0.02, shear 0.1 at dt 0.5);\n"
-           "  SYMPLECTIC, VERLET and POSITION the same physics in physical units, those\n"
-           "  values / 0.5 (spring 1, damping 0.04, shear 0.2; the header's mapping). dt_sweep\n"
-           "  keeps that physics at every dt: the physical integrators keep their values and\n"
-           "  EULER gets them times dt, so all of them integrate the same system.\n"
+           "  row requires 0 non-finite and 0 escaped at every sample; penetration is judged,\n"
+           "  and max_penetration taken, from step 1 on (step 0's overlap is the scene's).\n"
+           "  Physics: EULER takes the library's impulse-form defaults (spring 0.5, damping\n"
+           "  0.02, shear 0.1 at dt 0.5); SYMPLECTIC, VERLET and POSITION the same physics in\n"
+           "  physical units, those values / 0.5 (spring 1, damping 0.04, shear 0.2; the\n"
+           "  header's mapping). dt_sweep keeps that physics at every dt: the physical\n"
+           "  integrators keep their values and EULER gets them times dt, so all of them\n"
+           "  integrate the same system.\n"
            "  Scenarios (rows per dims, and per integrator except the last two):\n",
            BENCH_DEFAULT_STRESS_PARTICLES, BENCH_DEFAULT_LONG_STEPS, BENCH_DEFAULT_SWEEP_STEPS,
            BENCH_DEFAULT_STRESS_SAMPLE_EVERY);
