@@ -308,13 +308,6 @@ inline float4 position_bounds(float4 x, uint id, ngridi_physics P) {
     return x;
 }
 
-/* Shock propagation (Guendelman et al. 2003; Macklin et al. 2014, "mass
- * scaling" by height): a contact moves the particle higher against gravity
- * more, the lower one less, so a pile's weight reaches the floor in a few
- * iterations instead of a column height's. Record a's share of the pair's
- * correction, times 2 (1 for a level pair, or without gravity): a logistic
- * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
- * minus it, so the pair's corrections still sum to the projection. */
 /* position_free: a record this close to the collider's surface (squared
  * distance over the squared reach) lies on it. */
 #define POSITION_ON_SURFACE 1.0001f
@@ -322,6 +315,13 @@ inline float4 position_bounds(float4 x, uint id, ngridi_physics P) {
  * are all but blocked, and 1 / w would blow the free remainder up. */
 #define POSITION_MIN_WEIGHT 0.05f
 
+/* Shock propagation (Guendelman et al. 2003; Macklin et al. 2014, "mass
+ * scaling" by height): a contact moves the particle higher against gravity
+ * more, the lower one less, so a pile's weight reaches the floor in a few
+ * iterations instead of a column height's. Record a's share of the pair's
+ * correction, times 2 (1 for a level pair, or without gravity): a logistic
+ * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
+ * minus it, so the pair's corrections still sum to the projection. */
 #ifndef POSITION_SHOCK
 #define POSITION_SHOCK 3.0f
 #endif

@@ -317,20 +317,18 @@ static void test_stress_rows_short(void **state) {
 
 /* ---- listing once per step ---- */
 
-/* Of the pairs touching (d < 2R) at the end of a sampled step, how many
- * were not in that step's list (record i's or j's); *touching gets the
- * count. Reads the records and the lists the step left on the device. */
+/* Of the pairs touching (d < 2R, as the device tests it) at the end of a
+ * sampled step, how many were not in that step's list (record i's or
+ * j's); *touching gets the count. Reads the records and the lists the
+ * step left on the device. */
 static long unlisted_contacts(ngrid_context *ctx, ngrid_sim *sim, long *touching) {
     const uint32_t cells = sim->cells, cap = sim->position.cap, n = sim->particle_count;
     const uint32_t dims = sim->dims;
-    const double radius = ngt_radius(sim);
+    const float two_r = 2.0f * ngt_radius(sim);
     float *rec = ngt_alloc((size_t)cells * 4 * sizeof(float));
     uint32_t *list = ngt_alloc((size_t)cells * cap * sizeof(uint32_t));
     uint32_t *len = ngt_alloc((size_t)cells * sizeof(uint32_t));
-    const ngridi_state *st = &sim->state;
-    assert_int_equal(clEnqueueReadBuffer(ctx->queue, st->pos[st->cur], CL_TRUE, 0,
-                                         (size_t)cells * 4 * sizeof(float), rec, 0, NULL, NULL),
-                     CL_SUCCESS);
+    NGT_OK(ctx, ngridi_sim_read_lattice(sim, rec, NULL, cells));
     assert_int_equal(clEnqueueReadBuffer(ctx->queue, sim->position.list, CL_TRUE, 0,
                                          (size_t)cells * cap * sizeof(uint32_t), list, 0, NULL,
                                          NULL),
@@ -348,12 +346,7 @@ static long unlisted_contacts(ngrid_context *ctx, ngrid_sim *sim, long *touching
             uint32_t id_j;
             memcpy(&id_j, &rec[(size_t)j * 4 + 3], sizeof id_j);
             if (id_j >= n) continue;
-            double d2 = 0.0;
-            for (uint32_t a = 0; a < dims; a++) {
-                double d = (double)rec[(size_t)j * 4 + a] - (double)rec[(size_t)i * 4 + a];
-                d2 += d * d;
-            }
-            if (d2 >= 4.0 * radius * radius) continue;
+            if (!ngt_contact(&rec[(size_t)i * 4], &rec[(size_t)j * 4], dims, two_r)) continue;
             int listed = 0;
             for (uint32_t k = 0; k < len[i] && !listed; k++)
                 listed = list[(size_t)i * cap + k] == j;
@@ -372,7 +365,7 @@ static long unlisted_contacts(ngrid_context *ctx, ngrid_sim *sim, long *touching
 /* The 3D paper block's collapse, 4,096 particles: listed once per step
  * from the step's start, the uniform grid's lists hold every pair touching
  * at the step's end; the neighborhood grid's (its window and completion)
- * all but LISTED_NG_MISS_MAX of them (measured: 0 of 46,208 here, where
+ * all but LISTED_NG_MISS_MAX of them (measured: 0 of 46,095 here, where
  * the collapse runs on its exact completion; 15 of 100,808 over 300 steps
  * with least cost on: pairs its window had not seen). */
 #define LISTED_STEPS 150

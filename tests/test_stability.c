@@ -148,9 +148,11 @@ static void test_long_run_exact(void **state) {
  * contact lets two particles overlap by 1-2 R before the grid sees them, so
  * issue 6's penetration bound (< 0.5 R) holds only with exact contacts
  * (test_long_run_exact). In 2D, at the 2D default gravity, 400 steps are
- * the block's first fall (test_resting_pile_2d holds the pile). A missed contact found late also
- * pushes energy in (up to +2% over 400 steps at 512 particles). What must hold here: finite,
- * nothing escaped; penetration and energy are printed (and reported by ngrid-bench stress). */
+ * the block's first fall (test_resting_pile_2d holds the pile). A missed
+ * contact found late also pushes energy in (up to +2% over 400 steps at
+ * 512 particles). What must hold here: finite, nothing escaped;
+ * penetration and energy are printed (and reported by ngrid-bench
+ * stress). */
 static void test_long_run_paper(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     int failed = 0;

@@ -42,6 +42,11 @@ static const char *judged(const struct stress_run *run, char *text, size_t cap) 
 #define CONVERGED_DT_DIVISOR 8
 #define CONVERGED_STEPS 4000
 
+/* The converged run's steps at dt: the first CONVERGED_STEPS of the run. */
+static int converged_steps(const struct stress_run *run) {
+    return run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS;
+}
+
 /* The converged run's peak penetration (R), in *peak, at *peak_time time
  * units, *sound 0 when it had non-finite or escaped particles; a negative
  * status when it was not produced (reported). */
@@ -51,11 +56,11 @@ static int converged_peak(struct stress *st, const struct stress_run *run, doubl
     bench_config cfg = run->cfg;
     struct stress_setup su = run->su;
     struct watch w;
-    const int steps = run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS;
     int status;
     su.dt = run->su.dt / CONVERGED_DT_DIVISOR;
     su.sample_every = st->opt->sample_every * CONVERGED_DT_DIVISOR;
-    status = stress_watched_run(st, run, &cfg, &su, steps * CONVERGED_DT_DIVISOR, &none, NULL, &w);
+    status = stress_watched_run(st, run, &cfg, &su, converged_steps(run) * CONVERGED_DT_DIVISOR,
+                                &none, NULL, &w);
     if (status != NGRID_OK) return status;
     *peak = w.max_penetration;
     *peak_time = w.max_penetration_step * su.dt;
@@ -64,8 +69,8 @@ static int converged_peak(struct stress *st, const struct stress_run *run, doubl
 }
 
 void stress_long_run(struct stress *st, const struct stress_run *run) {
-    struct stress_run judged = *run;
-    const struct criteria *c = &judged.criteria;
+    struct stress_run limited = *run;
+    const struct criteria *c = &limited.criteria;
     struct stress_setup su = run->su;
     struct watch w;
     struct stress_row r;
@@ -75,16 +80,14 @@ void stress_long_run(struct stress *st, const struct stress_run *run) {
     if (run->sc->converged_margin > 0 && run->su.integrator != NGRID_INTEGRATOR_POSITION) {
         int sound = 1;
         if (converged_peak(st, run, &peak, &peak_time, &sound) != NGRID_OK) return;
-        judged.criteria.max_penetration = peak + run->sc->converged_margin;
+        limited.criteria.max_penetration = peak + run->sc->converged_margin;
         snprintf(reference, sizeof(reference),
                  "converged run (dt %g, %d steps%s) peak %.3g R at t %g + margin %g R; ",
-                 run->su.dt / CONVERGED_DT_DIVISOR,
-                 (run->steps < CONVERGED_STEPS ? run->steps : CONVERGED_STEPS) *
-                     CONVERGED_DT_DIVISOR,
+                 run->su.dt / CONVERGED_DT_DIVISOR, converged_steps(run) * CONVERGED_DT_DIVISOR,
                  sound ? "" : ", NOT SOUND: non-finite or escaped", peak, peak_time,
                  run->sc->converged_margin);
     }
-    if (stress_watched_scenario(st, &judged, &su, NULL, &w, &r) != NGRID_OK) return;
+    if (stress_watched_scenario(st, &limited, &su, NULL, &w, &r) != NGRID_OK) return;
     snprintf(r.detail, sizeof(r.detail),
              "%s%spaper scene; max penetration %.3g R at step %d (%slimit < %.3g R); energy max "
              "%+.3g%% of |E0| at step %d (limit +%g%%), end %+.3g%%; sampled every %d steps",
