@@ -9,15 +9,22 @@
  *    record; the rest are dropped and counted in *overflow.
  * 2. Predict: v += g dt, global damping, speed clamp; x* = x + v dt.
  * 3. Iterate (Jacobi, K times, ping-pong): each record projects its own
- *    listed contacts to non-penetration, XPBD with compliance alpha
- *    (alpha~ = alpha / dt^2, accumulated lambda per list entry, clamped to
- *    push only), averages the corrections over its active contacts with
- *    relaxation omega, then the collider and the walls as constraints.
- *    Each record writes only its own position and lambdas: no atomics.
- * 4. Finalize: v = (x* - x) / dt, friction and damping at velocity level
- *    from SHEAR and DAMPING (physical units), wall bounce (BOUNDARY_DAMPING),
- *    and the record moves to x*, written to the state's other pair of
- *    buffers (the partners' start positions are read meanwhile).
+ *    listed contacts, XPBD with compliance alpha (alpha~ = alpha / dt^2,
+ *    accumulated lambda per list entry, clamped to push only), averages the
+ *    corrections over its active contacts with relaxation omega, then the
+ *    collider and the walls as constraints. Each record writes only its own
+ *    position and lambdas: no atomics. Rigid (alpha 0), two passes, a
+ *    split impulse: the solve keeps a pair from closing further than it
+ *    began the step (2R at most; position_target), and gives the
+ *    velocities; then K more iterations stabilize, pushing what overlap is
+ *    left out to 2R, positions only. A solve to 2R would turn last step's
+ *    leftover overlap into speed (v = dx/dt), and a pile at rest would
+ *    heat up. Compliant, one pass to 2R: its overlap is the spring's.
+ * 4. Finalize: v = (x_solve - x) / dt, friction and damping at velocity
+ *    level from SHEAR and DAMPING (physical units), wall bounce
+ *    (BOUNDARY_DAMPING), and the record moves to x_stable, written to the
+ *    state's other pair of buffers (the partners' start positions are read
+ *    meanwhile).
  *
  * Needs ngrid_shared.h, physics.cl, window.cl (in_window) and grid.cl
  * (grid_cell, grid_index). */
@@ -228,12 +235,9 @@ __kernel void ngrid_position_list_all(__global const float4 *pos, __global const
 }
 
 /* Predicted positions from velocities and the external forces; the
- * predicted velocity replaces vel (finalize's wall bounce reads it), and
- * the lambdas of the record's list start at 0. */
+ * predicted velocity replaces vel (finalize's wall bounce reads it). */
 __kernel void ngrid_position_predict(__global const float4 *pos, __global float4 *vel,
-                                     __global float4 *pred, __global float *lambda,
-                                     __global const uint *list_len, uint cap, uint cells,
-                                     ngridi_physics P) {
+                                     __global float4 *pred, uint cells, ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 p = pos[c];
@@ -255,8 +259,6 @@ __kernel void ngrid_position_predict(__global const float4 *pos, __global float4
     x.w = p.w;
     pred[c] = x;
     vel[c] = v;
-    for (uint k = 0; k < list_len[c]; k++)
-        lambda[(size_t)c * cap + k] = 0.0f;
 }
 
 /* The contact normal and separation of a listed pair at predicted
@@ -354,13 +356,30 @@ inline float position_free(float4 y, float4 d, ngridi_physics P) {
     return fmax(free, 0.0f);
 }
 
+/* Overlap (in R) the solve holds rather than undoes: what the previous
+ * step's iterations left. Deeper overlap is pushed back to it with
+ * velocity, as a pile needs to hold its weight up. */
+#ifndef POSITION_SLOP
+#define POSITION_SLOP 0.025f
+#endif
+
+/* The solve's target distance for a pair start apart at start: 2R, or as
+ * close as it began if that is less than POSITION_SLOP closer. */
+inline float position_target(float start, ngridi_physics P) {
+    float contact = 2.0f * P.radius;
+    return clamp(start, contact - POSITION_SLOP * P.radius, contact);
+}
+
 /* One Jacobi iteration: pred_in -> pred_out. compliance_dt2 is alpha / dt^2;
- * omega the relaxation of the averaged correction. */
+ * omega the relaxation of the averaged correction; to_contact: targets 2R
+ * (the stabilizing pass, and a compliant solve, whose overlap is the
+ * spring's), else position_target; first: the pass's first iteration (its
+ * lambdas start at 0). */
 __kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *pred_in,
                                      __global float4 *pred_out, __global const uint *list,
                                      __global const uint *list_len, __global float *lambda,
                                      uint cap, uint cells, float compliance_dt2, float omega,
-                                     ngridi_physics P) {
+                                     uint to_contact, uint first, ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 x = pred_in[c];
@@ -376,11 +395,12 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         size_t e = (size_t)c * cap + k;
         uint j = list[e];
         float4 q = pred_in[j];
-        float4 n;
-        float d =
-            position_separation(dims_mask(q - x), dims_mask(pos[j] - x0), id, record_id(q), &n, P);
-        float lam = lambda[e];
-        float violation = d - contact; /* C: < 0 overlapping */
+        float4 n, rel0 = dims_mask(pos[j] - x0);
+        float d = position_separation(dims_mask(q - x), rel0, id, record_id(q), &n, P);
+        float lam = first ? 0.0f : lambda[e];
+        float target = to_contact ? contact : position_target(dot_dims(rel0, n), P);
+        float violation = d - target; /* C: < 0 closer than the target */
+        if (first) lambda[e] = 0.0f;
         if (violation >= 0.0f && lam == 0.0f) continue;
         /* XPBD: dl = (-C - alpha~ lambda) / (w_a + w_b + alpha~), with
          * w_a + w_b = 2 (unit masses) split by height (shock propagation),
@@ -402,11 +422,13 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
     pred_out[c] = position_bounds(x, id, P);
 }
 
-/* Velocities from the position change, friction and damping against the
- * listed partners still touching, the walls' bounce; then the move. */
+/* Velocities from the solve's position change (pred), friction and
+ * damping against the listed partners touching there, the walls' bounce;
+ * then the move to the stabilized position. */
 __kernel void ngrid_position_finalize(__global const float4 *pos, __global const float4 *vel,
                                       __global float4 *pos_out, __global float4 *vel_out,
-                                      __global const float4 *pred, __global const uint *list,
+                                      __global const float4 *pred, __global const float4 *stable,
+                                      __global const uint *list,
                                       __global const uint *list_len, __global uint *sort_flags,
                                       uint cap, uint cells, ngridi_physics P) {
     uint c = get_global_id(0);
@@ -455,6 +477,7 @@ __kernel void ngrid_position_finalize(__global const float4 *pos, __global const
         if (x.z <= lo && v_pred.z < 0.0f) v.z = v_pred.z * P.boundary_damping;
 #endif
     }
+    x = stable[c];
     if (TRACKS_MOTION(P)) {
         int changed = x.x != x0.x || x.y != x0.y;
 #if NG_DIMS == 3

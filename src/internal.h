@@ -93,9 +93,9 @@ typedef struct ngridi_state {
 
 /* NGRID_INTEGRATOR_POSITION's buffers (position.c), allocated on first use:
  * each record's partners for the step (cap record indices), their
- * lambdas, and the predicted positions (ping-pong). */
+ * lambdas, and the predicted positions. */
 typedef struct ngridi_position {
-    cl_mem pred[2];
+    cl_mem pred[3]; /* predicted: two ping-pong, one keeps the solve's result */
     cl_mem list, list_len, lambda;
     cl_mem overflow;  /* one uint: partners dropped past cap, since creation */
     cl_mem max_speed; /* one float: the fastest record's speed (the uniform grid's reach) */

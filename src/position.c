@@ -1,7 +1,8 @@
 /* NGRID_INTEGRATOR_POSITION: the method lists each record's partners once
  * per step (its search in list mode), then predict, K Jacobi iterations
- * over the records (predicted positions ping-pong between two buffers) and
- * finalize (cl/position.cl). Records keep the method's order for the whole
+ * over the records that solve for the velocities, K more that stabilize
+ * (predicted positions ping-pong between buffers; the solve's result stays
+ * for finalize) and finalize (cl/position.cl). Records keep the method's order for the whole
  * step, so the listed record indices stay valid. */
 #include "method.h"
 
@@ -15,8 +16,8 @@
 
 void ngridi_position_release(ngrid_sim *sim) {
     ngridi_position *ps = &sim->position;
-    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1],  &ps->list,     &ps->list_len,
-                           &ps->lambda,  &ps->overflow, &ps->max_speed};
+    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1],    &ps->pred[2],    &ps->list,
+                           &ps->list_len, &ps->lambda,    &ps->overflow,   &ps->max_speed};
     ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     ps->cap = 0;
 }
@@ -27,11 +28,11 @@ static int reserve(ngrid_sim *sim) {
     if (ps->overflow) return NGRID_OK;
     uint32_t cap = sim->dims == 3 ? LIST_CAP_3D : LIST_CAP_2D;
     size_t records = sim->cell_capacity;
-    size_t need = records * (2 * 4 * sizeof(cl_float) + (2 * (size_t)cap + 1) * sizeof(cl_uint));
+    size_t need = records * (3 * 4 * sizeof(cl_float) + (2 * (size_t)cap + 1) * sizeof(cl_uint));
     NGRIDI_FAIL_IF(ctx, need > ctx->global_mem_bytes, NGRID_ERR_OUT_OF_MEMORY,
                    "the position solver needs %zu more bytes of device memory", need);
     int status = NGRID_OK;
-    for (int i = 0; i < 2 && status == NGRID_OK; i++)
+    for (int i = 0; i < 3 && status == NGRID_OK; i++)
         status = ngridi_buffer_reserve(ctx, &ps->pred[i], records * 4 * sizeof(cl_float));
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &ps->list, records * cap * sizeof(cl_uint));
@@ -52,25 +53,43 @@ static int reserve(ngrid_sim *sim) {
 }
 
 static int predict(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys) {
-    ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_predict;
-    cl_uint cells = sim->cells, cap = ps->cap;
+    cl_uint cells = sim->cells;
     cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
-    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[0]);
-    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->lambda);
-    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
-    err |= clSetKernelArg(k, 5, sizeof cap, &cap);
-    err |= clSetKernelArg(k, 6, sizeof cells, &cells);
-    err |= clSetKernelArg(k, 7, sizeof *phys, phys);
+    err |= clSetKernelArg(k, 2, sizeof(cl_mem), &sim->position.pred[0]);
+    err |= clSetKernelArg(k, 3, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 4, sizeof *phys, phys);
     NGRIDI_CL(sim->ctx, err);
     return ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
 }
 
-/* `iterations` Jacobi iterations from pred[0]; *result: the buffer holding
- * their result. */
-static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int64_t iterations,
+/* One pass of `iterations` Jacobi iterations: from pred[from] into pred[a],
+ * then back and forth between pred[a] and pred[b] (pred[from] is kept when
+ * it is neither); *result: the buffer holding their result. */
+static int iterate(ngrid_sim *sim, cl_uint to_contact, int64_t iterations, int from, int a, int b,
                    int *result) {
+    cl_kernel k = sim->kernels->position_iterate;
+    cl_mem *pred = sim->position.pred;
+    int in = from, out = a;
+    for (int64_t i = 0; i < iterations; i++) {
+        cl_uint first = i == 0;
+        cl_int err = clSetKernelArg(k, 1, sizeof(cl_mem), &pred[in]);
+        err |= clSetKernelArg(k, 2, sizeof(cl_mem), &pred[out]);
+        err |= clSetKernelArg(k, 10, sizeof to_contact, &to_contact);
+        err |= clSetKernelArg(k, 11, sizeof first, &first);
+        NGRIDI_CL(sim->ctx, err);
+        int status = ngridi_enqueue(sim, k, sim->cells, 0, NGRID_PHASE_INTEGRATE);
+        if (status != NGRID_OK) return status;
+        in = out;
+        out = out == a ? b : a;
+    }
+    *result = in;
+    return NGRID_OK;
+}
+
+/* The iterations' arguments that hold for the whole step. */
+static int iterate_args(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys) {
     ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_iterate;
     cl_uint cells = sim->cells, cap = ps->cap;
@@ -85,23 +104,16 @@ static int iterate(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys,
     err |= clSetKernelArg(k, 7, sizeof cells, &cells);
     err |= clSetKernelArg(k, 8, sizeof compliance, &compliance);
     err |= clSetKernelArg(k, 9, sizeof omega, &omega);
-    err |= clSetKernelArg(k, 10, sizeof *phys, phys);
+    err |= clSetKernelArg(k, 12, sizeof *phys, phys);
     NGRIDI_CL(sim->ctx, err);
-    int in = 0;
-    for (int64_t i = 0; i < iterations; i++) {
-        NGRIDI_CL(sim->ctx, clSetKernelArg(k, 1, sizeof(cl_mem), &ps->pred[in]));
-        NGRIDI_CL(sim->ctx, clSetKernelArg(k, 2, sizeof(cl_mem), &ps->pred[1 - in]));
-        int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
-        if (status != NGRID_OK) return status;
-        in = 1 - in;
-    }
-    *result = in;
     return NGRID_OK;
 }
 
 /* Into st's other pair of record buffers, which then holds the records:
- * the partners' start positions stay readable while every record moves. */
-static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int result) {
+ * the partners' start positions stay readable while every record moves.
+ * solved: the solve's positions (the velocities), stable: the moves. */
+static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys, int solved,
+                    int stable) {
     ngridi_position *ps = &sim->position;
     cl_kernel k = sim->kernels->position_finalize;
     cl_uint cells = sim->cells, cap = ps->cap;
@@ -110,29 +122,38 @@ static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys
     err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
     err |= clSetKernelArg(k, 2, sizeof(cl_mem), &st->pos[out]);
     err |= clSetKernelArg(k, 3, sizeof(cl_mem), &st->vel[out]);
-    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->pred[result]);
-    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->list);
-    err |= clSetKernelArg(k, 6, sizeof(cl_mem), &ps->list_len);
-    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &st->sort_flags);
-    err |= clSetKernelArg(k, 8, sizeof cap, &cap);
-    err |= clSetKernelArg(k, 9, sizeof cells, &cells);
-    err |= clSetKernelArg(k, 10, sizeof *phys, phys);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->pred[solved]);
+    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->pred[stable]);
+    err |= clSetKernelArg(k, 6, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, 7, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 8, sizeof(cl_mem), &st->sort_flags);
+    err |= clSetKernelArg(k, 9, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 10, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 11, sizeof *phys, phys);
     NGRIDI_CL(sim->ctx, err);
     int status = ngridi_enqueue(sim, k, cells, 0, NGRID_PHASE_INTEGRATE);
     if (status == NGRID_OK) st->cur = out;
     return status;
 }
 
+/* The step: list, predict into pred[0], solve (pred[0] and pred[1]); when
+ * rigid, stabilize from the solve's result into pred[2] and the other one
+ * (cl/position.cl: the split impulse; compliant contacts solve to 2R). */
 int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
     int status = reserve(sim);
     if (status == NGRID_OK) status = ngridi_method_list(sim, st, method);
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
-    int result = 0;
+    int64_t iterations = sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100];
+    int solved = 0, stable;
     if (status == NGRID_OK) status = predict(sim, st, &phys);
-    if (status == NGRID_OK)
-        status = iterate(sim, st, &phys, sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100], &result);
-    if (status == NGRID_OK) status = finalize(sim, st, &phys, result);
+    if (status == NGRID_OK) status = iterate_args(sim, st, &phys);
+    cl_uint rigid = !(sim->fparam[NGRID_PARAM_COMPLIANCE - 200] > 0.0);
+    if (status == NGRID_OK) status = iterate(sim, !rigid, iterations, 0, 1, 0, &solved);
+    stable = solved;
+    if (status == NGRID_OK && rigid)
+        status = iterate(sim, 1, iterations, solved, 2, 1 - solved, &stable);
+    if (status == NGRID_OK) status = finalize(sim, st, &phys, solved, stable);
     return status;
 }
 

@@ -19,6 +19,9 @@
  * - Listed once per step, the lists hold the pairs touching at the step's
  *   end (the 3D paper collapse: all of them on the uniform grid, all but
  *   0.1% on the neighborhood grid).
+ * - The 2D paper pile at rest stays at rest: its total energy never rises
+ *   more than 1% of |E_0| (the split impulse: leftover overlap is pushed
+ *   out without speed).
  * - Same input, same bits; the list's overflow is counted, not hidden.
  * - Bad input: SOLVER_ITERATIONS outside 1..256 and a negative COMPLIANCE
  *   are rejected with a message, and nothing changes. */
@@ -315,6 +318,43 @@ static void test_stress_rows_short(void **state) {
     ngrid_sim_destroy(sim);
 }
 
+/* The 2D paper scene at the 2D defaults, 4,096 particles, in the bench's
+ * scaled box ([-0.25, 0.25]): the pile settles and stays at rest, total
+ * energy never above its start + PILE_2D_ENERGY_RISE of |start|, checked
+ * every 10 steps over PILE_2D_STEPS. A solve that turned the overlap its
+ * iterations leave into speed heated this pile (measured before the split
+ * impulse: +69% of |E_0| by step 10; 0.155 R by step 1,540). */
+#define PILE_2D_STEPS 600
+#define PILE_2D_ENERGY_RISE 0.01
+
+static void test_pile_2d_at_rest(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    ngrid_sim *sim = position_sim(ctx, 4096, 2, NGRID_METHOD_UNIFORM_GRID);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -0.25);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 0.25);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -0.3);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.2);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.05);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+    double e0 = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY), highest = e0;
+    for (int s = 10; s <= PILE_2D_STEPS; s += 10) {
+        NGT_OK(ctx, ngrid_sim_step(sim, 10));
+        expect_sound(ctx, sim, "2D pile", s);
+        double e = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY);
+        if (e > highest) highest = e;
+        if (!(e <= e0 + PILE_2D_ENERGY_RISE * fabs(e0)))
+            fail_msg("2D pile, step %d: total energy %.9g above its start %.9g + %g%%", s, e, e0,
+                     100.0 * PILE_2D_ENERGY_RISE);
+    }
+    double pen = ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION);
+    assert_true(pen < 0.05);
+    printf("  2D pile, 4096: energy at most %+.3f%% of |E_0| over %d steps, end penetration "
+           "%.4f R\n",
+           100.0 * (highest - e0) / fabs(e0), PILE_2D_STEPS, pen);
+    ngrid_sim_destroy(sim);
+}
+
 /* ---- listing once per step ---- */
 
 /* Of the pairs touching (d < 2R, as the device tests it) at the end of a
@@ -500,7 +540,7 @@ int main(void) {
         cmocka_unit_test(test_overflow_counted),   cmocka_unit_test(test_pair_agrees_with_explicit),
         cmocka_unit_test(test_head_on_impact),     cmocka_unit_test(test_resting_stack),
         cmocka_unit_test(test_stress_rows_short),  cmocka_unit_test(test_listed_once_per_step),
-        cmocka_unit_test(test_pressed_on_surface),
+        cmocka_unit_test(test_pressed_on_surface), cmocka_unit_test(test_pile_2d_at_rest),
     };
     return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);
 }

@@ -150,7 +150,12 @@ NGRID_API const char *ngrid_method_name(int method);
  *   iterations project every listed contact to |relPos| >= 2R (compliance
  *   COMPLIANCE, 0 = rigid: XPBD with alpha = COMPLIANCE, so COMPLIANCE =
  *   1/SPRING_physical is the implicit spring), each particle averaging its
- *   own corrections, then the collider and the walls; v = (p* - p)/dt, and
+ *   own corrections, then the collider and the walls; v = (p* - p)/dt.
+ *   Rigid, a split impulse: a pair that began the step less than 0.025 R
+ *   inside 2R is only kept from closing further, then SOLVER_ITERATIONS
+ *   more iterations push what overlap is left out to 2R, moving the
+ *   particles without changing v (the overlap iterations leave turns into
+ *   no speed, so a pile at rest stays at rest), and
  *   DAMPING and SHEAR (physical units, as SYMPLECTIC_EULER) act on the
  *   relative velocity of the contacts at the end, each contact removing at
  *   most its share of it; walls reflect by BOUNDARY_DAMPING. SPRING and
