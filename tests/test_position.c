@@ -286,14 +286,15 @@ static void test_pair_agrees_with_explicit(void **state) {
 /* ---- the stress rows, short ---- */
 
 /* The box ngrid-bench stress runs the 4,096 paper scene in (its scaled
- * box: [-b, b], b = 16 * 2R = 0.5, the collider scaled by b). */
-static void scaled_box(ngrid_context *ctx, ngrid_sim *sim) {
-    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -0.5);
-    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 0.5);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -0.6);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.4);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.4);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.1);
+ * box: [-b, b], b = the block's side times 2R, 0.5 in 3D and 0.25 in 2D;
+ * the collider scaled by b). */
+static void scaled_box(ngrid_context *ctx, ngrid_sim *sim, double b) {
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -b);
+    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, b);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -1.2 * b);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.8 * b);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.8 * b);
+    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.2 * b);
 }
 
 /* The stress rows' targets, short, on the exact uniform grid (the stress
@@ -305,13 +306,13 @@ static void scaled_box(ngrid_context *ctx, ngrid_sim *sim) {
 static void test_stress_rows_short(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
-    scaled_box(ctx, sim);
+    scaled_box(ctx, sim, 0.5);
     ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
     watch_penetration(ctx, sim, 1000, 5, 0.1, "long run, 3D paper, 4096, ug");
     ngrid_sim_destroy(sim);
     sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
-    scaled_box(ctx, sim);
+    scaled_box(ctx, sim, 0.5);
     ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_DAM, 1));
     watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ug");
@@ -330,11 +331,7 @@ static void test_stress_rows_short(void **state) {
 static void test_pile_2d_at_rest(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = position_sim(ctx, 4096, 2, NGRID_METHOD_UNIFORM_GRID);
-    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -0.25);
-    ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, 0.25);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -0.3);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.2);
-    ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.05);
+    scaled_box(ctx, sim, 0.25);
     ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
     NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
     double e0 = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY), highest = e0;
@@ -416,7 +413,7 @@ static void test_listed_once_per_step(void **state) {
     const int methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_NEIGHBORHOOD_GRID};
     for (size_t m = 0; m < 2; m++) {
         ngrid_sim *sim = position_sim(ctx, 4096, 3, methods[m]);
-        scaled_box(ctx, sim);
+        scaled_box(ctx, sim, 0.5);
         ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
         NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
         long touching = 0, missed = 0;
