@@ -428,9 +428,9 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
 __kernel void ngrid_position_finalize(__global const float4 *pos, __global const float4 *vel,
                                       __global float4 *pos_out, __global float4 *vel_out,
                                       __global const float4 *pred, __global const float4 *stable,
-                                      __global const uint *list,
-                                      __global const uint *list_len, __global uint *sort_flags,
-                                      uint cap, uint cells, ngridi_physics P) {
+                                      __global const uint *list, __global const uint *list_len,
+                                      __global uint *sort_flags, uint cap, uint cells,
+                                      ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 x0 = pos[c];

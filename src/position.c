@@ -2,8 +2,8 @@
  * per step (its search in list mode), then predict, K Jacobi iterations
  * over the records that solve for the velocities, K more that stabilize
  * (predicted positions ping-pong between buffers; the solve's result stays
- * for finalize) and finalize (cl/position.cl). Records keep the method's order for the whole
- * step, so the listed record indices stay valid. */
+ * for finalize) and finalize (cl/position.cl). Records keep the method's
+ * order for the whole step, so the listed record indices stay valid. */
 #include "method.h"
 
 /* Partners a record lists: 3D spheres touch at most 12 others, 2D discs 6;
@@ -16,8 +16,8 @@
 
 void ngridi_position_release(ngrid_sim *sim) {
     ngridi_position *ps = &sim->position;
-    cl_mem *const all[] = {&ps->pred[0], &ps->pred[1],    &ps->pred[2],    &ps->list,
-                           &ps->list_len, &ps->lambda,    &ps->overflow,   &ps->max_speed};
+    cl_mem *const all[] = {&ps->pred[0],  &ps->pred[1], &ps->pred[2],  &ps->list,
+                           &ps->list_len, &ps->lambda,  &ps->overflow, &ps->max_speed};
     ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     ps->cap = 0;
 }
