@@ -285,16 +285,26 @@ static void test_pair_agrees_with_explicit(void **state) {
 
 /* ---- the stress rows, short ---- */
 
-/* The box ngrid-bench stress runs the 4,096 paper scene in (its scaled
- * box: [-b, b], b = the block's side times 2R, 0.5 in 3D and 0.25 in 2D;
- * the collider scaled by b). */
-static void scaled_box(ngrid_context *ctx, ngrid_sim *sim, double b) {
+/* The stress rows' sim: STRESS_PARTICLES on POSITION (position_sim),
+ * specialized, in ngrid-bench stress's scaled box ([-b, b], b = the paper
+ * block's side times 2R: 0.5 in 3D, 0.25 in 2D; the collider scaled by b),
+ * with `scene` loaded (seed 1). */
+#define STRESS_PARTICLES 4096
+static ngrid_sim *stress_sim(ngrid_context *ctx, uint32_t dims, int method, int scene) {
+    ngrid_sim *sim = position_sim(ctx, STRESS_PARTICLES, dims, method);
+    uint32_t side = 1;
+    while ((dims == 3 ? side * side * side : side * side) < STRESS_PARTICLES)
+        side++;
+    double b = side * 2.0 * ngt_radius(sim);
     ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MIN, -b);
     ngt_set_f(ctx, sim, NGRID_PARAM_BOX_MAX, b);
     ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_X, -1.2 * b);
     ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Y, -0.8 * b);
     ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_Z, 0.8 * b);
     ngt_set_f(ctx, sim, NGRID_PARAM_COLLIDER_RADIUS, 0.2 * b);
+    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
+    NGT_OK(ctx, ngrid_sim_load_scene(sim, scene, 1));
+    return sim;
 }
 
 /* The stress rows' targets, short, on the exact uniform grid (the stress
@@ -305,16 +315,10 @@ static void scaled_box(ngrid_context *ctx, ngrid_sim *sim, double b) {
  * "Design notes"): neither is here. */
 static void test_stress_rows_short(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
-    ngrid_sim *sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
-    scaled_box(ctx, sim, 0.5);
-    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
-    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+    ngrid_sim *sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_PAPER);
     watch_penetration(ctx, sim, 1000, 5, 0.1, "long run, 3D paper, 4096, ug");
     ngrid_sim_destroy(sim);
-    sim = position_sim(ctx, 4096, 3, NGRID_METHOD_UNIFORM_GRID);
-    scaled_box(ctx, sim, 0.5);
-    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
-    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_DAM, 1));
+    sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_DAM);
     watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ug");
     ngrid_sim_destroy(sim);
 }
@@ -330,10 +334,7 @@ static void test_stress_rows_short(void **state) {
 
 static void test_pile_2d_at_rest(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
-    ngrid_sim *sim = position_sim(ctx, 4096, 2, NGRID_METHOD_UNIFORM_GRID);
-    scaled_box(ctx, sim, 0.25);
-    ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
-    NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+    ngrid_sim *sim = stress_sim(ctx, 2, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_PAPER);
     double e0 = ngt_metric(ctx, sim, NGRID_METRIC_TOTAL_ENERGY), highest = e0;
     for (int s = 10; s <= PILE_2D_STEPS; s += 10) {
         NGT_OK(ctx, ngrid_sim_step(sim, 10));
@@ -412,10 +413,7 @@ static void test_listed_once_per_step(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     const int methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_NEIGHBORHOOD_GRID};
     for (size_t m = 0; m < 2; m++) {
-        ngrid_sim *sim = position_sim(ctx, 4096, 3, methods[m]);
-        scaled_box(ctx, sim, 0.5);
-        ngt_set_i(ctx, sim, NGRID_PARAM_SPECIALIZE, 1);
-        NGT_OK(ctx, ngrid_sim_load_scene(sim, NGRID_SCENE_PAPER, 1));
+        ngrid_sim *sim = stress_sim(ctx, 3, methods[m], NGRID_SCENE_PAPER);
         long touching = 0, missed = 0;
         for (int s = LISTED_EVERY; s <= LISTED_STEPS; s += LISTED_EVERY) {
             NGT_OK(ctx, ngrid_sim_step(sim, LISTED_EVERY));
