@@ -363,8 +363,9 @@ inline float position_free(float4 y, float4 d, ngridi_physics P) {
 #define POSITION_SLOP 0.025f
 #endif
 
-/* The solve's target distance for a pair start apart at start: 2R, or as
- * close as it began if that is less than POSITION_SLOP closer. */
+/* The solve's target distance for a pair `start` apart at the step's
+ * start: 2R, or as close as it began if that is less than POSITION_SLOP
+ * closer. */
 inline float position_target(float start, ngridi_physics P) {
     float contact = 2.0f * P.radius;
     return clamp(start, contact - POSITION_SLOP * P.radius, contact);

@@ -403,7 +403,7 @@ static long unlisted_contacts(ngrid_context *ctx, ngrid_sim *sim, long *touching
 /* The 3D paper block's collapse, 4,096 particles: listed once per step
  * from the step's start, the uniform grid's lists hold every pair touching
  * at the step's end; the neighborhood grid's (its window and completion)
- * all but LISTED_NG_MISS_MAX of them (measured: 0 of 46,095 here, where
+ * all but LISTED_NG_MISS_MAX of them (measured: 0 of 91,571 here, where
  * the collapse runs on its exact completion; 15 of 100,808 over 300 steps
  * with least cost on: pairs its window had not seen). */
 #define LISTED_STEPS 150

@@ -3,7 +3,8 @@
 penetration (R, sampled every 10 steps) and the total energy's highest rise over its start
 (in % of |E_0|), and the kinetic energy at the end; 4,096 particles, the uniform grid, the
 bench's scaled box ([-0.25, 0.25]: the paper block's side times 2R) and the sample's damping
-and shear in physical units, as `ngrid-bench stress` runs it.
+and shear in physical units, as `ngrid-bench stress` runs it, but for the collider: it stays
+at its default, outside that box (the bench's scaled one only grazes the wall).
 
     PYTHONPATH=tools/python python3 tools/python/position_pile_2d.py [steps] [iterations ...]
 """
