@@ -174,8 +174,9 @@ __kernel void ngrid_hash_collide(__global const float4 *pos, __global const floa
  * between the two particles' lattice cells: cell_of, by id; lattice
  * lx x ly x ...), NGRIDI_CHECK_BINS bins per axis, the last holding the farther
  * ones (bin x + NGRIDI_CHECK_BINS (y + NGRIDI_CHECK_BINS z)). The pairs outside the
- * window that touch, or come within `skin` of touching in neighbouring grid
- * cells (the near pairs the block holds), are listed both ways as (id,
+ * window that touch, or come within `skin` of touching within `block`
+ * grid cells of each other per axis (1: the 3^d block, which holds every
+ * contact but not every near pair), are listed both ways as (id,
  * other id, NGRIDI_OFFSET_PACK of the offset, each axis capped) up to
  * `capacity`, their number in found_count[0] even past it. The histogram
  * is counted per work-group in local memory: most contacts fall in a few
@@ -190,15 +191,21 @@ inline uint offset_bin(int d) { return (uint)min(d, NGRIDI_CHECK_BINS - 1); }
 
 inline void check_contacts(__global const float4 *pos, __global const uint *cell_first, uint i,
                            ngridi_grid G, ngridi_physics P, __global const uint *cell_of, uint lx,
-                           uint ly, int4 window, float skin, __local uint *hist,
+                           uint ly, int4 window, float skin, int block, __local uint *hist,
                            __global uint *found, __global uint *found_count, uint capacity) {
     float4 p = pos[i];
     uint id = record_id(p);
     if (id >= P.particle_count) return;
     uint own = cell_of[id];
     int ox = (int)(own % lx), oy = (int)((own / lx) % ly), oz = (int)(own / (lx * ly));
-    int x0, x1, y0, y1, z0, z1;
-    cell_block(p, G, &x0, &x1, &y0, &y1, &z0, &z1);
+    int4 c = grid_cell(p, G);
+    int x0 = max(c.x - block, 0), x1 = min(c.x + block, (int)G.size[0] - 1);
+    int y0 = max(c.y - block, 0), y1 = min(c.y + block, (int)G.size[1] - 1);
+#if NG_DIMS == 3
+    int z0 = max(c.z - block, 0), z1 = min(c.z + block, (int)G.size[2] - 1);
+#else
+    int z0 = 0, z1 = 0;
+#endif
     float collide_dist = 2.0f * P.radius, reach = collide_dist + skin;
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
@@ -242,16 +249,16 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
 __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
                                uint records, ngridi_grid G, ngridi_physics P,
                                __global const uint *cell_of, uint lx, uint ly, int4 window,
-                               float skin, __global uint *bins, __global uint *found,
-                               __global uint *found_count, uint capacity) {
+                               float skin, int block, __global uint *bins,
+                               __global uint *found, __global uint *found_count, uint capacity) {
     __local uint hist[CHECK_HISTOGRAM];
     uint i = get_global_id(0), at = get_local_id(0), group = get_local_size(0);
     for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         hist[b] = 0u;
     barrier(CLK_LOCAL_MEM_FENCE);
     if (i < records)
-        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, skin, hist, found,
-                       found_count, capacity);
+        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, skin, block, hist,
+                       found, found_count, capacity);
     barrier(CLK_LOCAL_MEM_FENCE);
     for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         if (hist[b]) atomic_add(&bins[b], hist[b]);

@@ -19,9 +19,26 @@ void ngridi_completion_release(ngrid_sim *sim) {
     ngridi_buffers_release(all, sizeof all / sizeof all[0]);
     k->owner_count = 0;
     k->partner_capacity = 0;
+    k->found_capacity = 0;
 }
 
 void ngridi_completion_clear(ngrid_sim *sim) { sim->completion.owner_count = 0; }
+
+/* *buf holding at least `need` items of item_bytes (*capacity of them):
+ * grown by doubling, so a run settles on one buffer. */
+static int reserve_grown(ngrid_context *ctx, cl_mem *buf, size_t *capacity, size_t need,
+                         size_t item_bytes) {
+    if (*buf && need <= *capacity) return NGRID_OK;
+    size_t grown = *capacity ? *capacity : 1024;
+    while (grown < need)
+        grown *= 2;
+    if (*buf) clReleaseMemObject(*buf);
+    *buf = NULL;
+    *capacity = 0;
+    int status = ngridi_buffer_reserve(ctx, buf, grown * item_bytes);
+    if (status == NGRID_OK) *capacity = grown;
+    return status;
+}
 
 int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t *start,
                           uint32_t owner_count, const uint32_t *partners) {
@@ -36,17 +53,8 @@ int ngridi_completion_set(ngrid_sim *sim, const uint32_t *owners, const uint32_t
     if (status == NGRID_OK)
         status = ngridi_buffer_reserve(ctx, &k->start, ((size_t)n + 1) * sizeof(cl_uint));
     size_t count = start[owner_count];
-    if (status == NGRID_OK && count > k->partner_capacity) {
-        /* Grown by doubling, so a run settles on one buffer. */
-        size_t capacity = k->partner_capacity ? k->partner_capacity : 1024;
-        while (capacity < count)
-            capacity *= 2;
-        if (k->partners) clReleaseMemObject(k->partners);
-        k->partners = NULL;
-        k->partner_capacity = 0;
-        status = ngridi_buffer_reserve(ctx, &k->partners, capacity * sizeof(cl_uint));
-        if (status == NGRID_OK) k->partner_capacity = capacity;
-    }
+    if (status == NGRID_OK)
+        status = reserve_grown(ctx, &k->partners, &k->partner_capacity, count, sizeof(cl_uint));
     if (status != NGRID_OK) return status;
     cl_int err = clEnqueueWriteBuffer(ctx->queue, k->owners, CL_FALSE, 0,
                                       owner_count * sizeof(cl_uint), owners, 0, NULL, NULL);
@@ -139,12 +147,11 @@ int ngridi_offset_in_window(uint32_t packed, const int window[3]) {
            (int)NGRIDI_OFFSET_OF(packed, 2) <= window[2];
 }
 
-int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin, uint32_t capacity,
                           double hist[NGRIDI_CHECK_HISTOGRAM], uint32_t **found,
                           uint32_t *found_count) {
     ngrid_context *ctx = sim->ctx;
     ngridi_completion *k = &sim->completion;
-    uint32_t capacity = NGRIDI_EXACT_FOUND_CAP(sim->particle_count);
     *found = NULL;
     *found_count = 0;
     /* Zeros to clear the counters with, then the histogram read back: the
@@ -154,7 +161,7 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
     size_t bin_bytes = NGRIDI_CHECK_HISTOGRAM * sizeof *bins;
     int status = ngridi_buffer_reserve(ctx, &k->bins, bin_bytes);
     if (status == NGRID_OK)
-        status = ngridi_buffer_reserve(ctx, &k->found, (size_t)capacity * 3 * sizeof(cl_uint));
+        status = reserve_grown(ctx, &k->found, &k->found_capacity, capacity, 3 * sizeof(cl_uint));
     if (status == NGRID_OK) status = ngridi_buffer_reserve(ctx, &k->found_count, sizeof(cl_uint));
     if (status == NGRID_OK) status = map_cells(sim, &sim->state, 0);
     /* The uniform grid orders a copy into the other record buffers: the
@@ -190,7 +197,7 @@ int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
     free(bins);
     if (status != NGRID_OK) return status;
     if (count > capacity) {
-        *found_count = UINT32_MAX;
+        *found_count = count;
         return NGRID_OK;
     }
     uint32_t *triples = malloc(((size_t)count + 1) * 3 * sizeof *triples);

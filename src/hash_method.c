@@ -175,6 +175,9 @@ static int collide(ngrid_sim *sim, ngridi_state *st) {
     return ngridi_enqueue(sim, c, items, lanes ? ngridi_lane_group(ctx, c) : 0, NGRID_PHASE_GATHER);
 }
 
+/* Grid cells each side the check's search reaches at most. */
+#define CHECK_MAX_BLOCK_CELLS 16
+
 int ngridi_hash_check(ngrid_sim *sim, const ngridi_state *st, cl_mem cell_of, const int window[3],
                       float skin, cl_mem bins, cl_mem found, cl_mem found_count, cl_uint capacity) {
     ngrid_context *ctx = sim->ctx;
@@ -185,6 +188,11 @@ int ngridi_hash_check(ngrid_sim *sim, const ngridi_state *st, cl_mem cell_of, co
     ngridi_physics_from_sim(sim, &phys);
     cl_uint records = sim->cells, lx = sim->lattice[0], ly = sim->lattice[1];
     cl_int4 edge = {{window[0], window[1], window[2], 0}};
+    /* Hard contacts need every near pair: the block widened to the reach. */
+    double reach_cells = ceil((2.0 * phys.radius + skin) * grid.inv_cell);
+    cl_int block = !ngridi_hard_contacts(sim)            ? 1
+                   : reach_cells > CHECK_MAX_BLOCK_CELLS ? CHECK_MAX_BLOCK_CELLS
+                                                         : (cl_int)reach_cells;
     cl_uint arg = 0;
     cl_int err = clSetKernelArg(k, arg++, sizeof(cl_mem), &st->pos[st->cur]);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &sim->hash.cell_first);
@@ -196,6 +204,7 @@ int ngridi_hash_check(ngrid_sim *sim, const ngridi_state *st, cl_mem cell_of, co
     err |= clSetKernelArg(k, arg++, sizeof ly, &ly);
     err |= clSetKernelArg(k, arg++, sizeof edge, &edge);
     err |= clSetKernelArg(k, arg++, sizeof skin, &skin);
+    err |= clSetKernelArg(k, arg++, sizeof block, &block);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &bins);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &found);
     err |= clSetKernelArg(k, arg++, sizeof(cl_mem), &found_count);

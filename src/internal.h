@@ -179,6 +179,7 @@ typedef struct ngridi_completion {
     uint32_t owner_count; /* 0: nothing to complete */
     size_t partner_capacity;
     cl_mem bins, found, found_count; /* the exact check's (ngridi_exact_contacts) */
+    size_t found_capacity;           /* triples found holds */
 } ngridi_completion;
 
 /* The recall check and what it decided (recall_check.c). */
@@ -304,6 +305,10 @@ extern const size_t ngridi_embedded_source_count;
 
 /* The physics parameters as the kernels take them (params.c). */
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out);
+/* Whether the integrator is NGRID_INTEGRATOR_POSITION, whose solver holds
+ * only the pairs it lists (hard contacts): the recall check then lists
+ * every near pair, as far as the fastest particle may close in a step. */
+int ngridi_hard_contacts(const ngrid_sim *sim);
 
 /* ---- device plumbing (device.c) ---- */
 
@@ -427,6 +432,7 @@ void ngridi_check_reset(ngrid_sim *sim);
 /* Reads the lattice back, estimates the recall of every radius on a sample
  * and applies the controller's choice (radius, re-placement, fallback). */
 int ngridi_check_run(ngrid_sim *sim);
+
 /* Releases the events the check timed (search_cost.c). */
 void ngridi_check_release(ngrid_sim *sim);
 /* Books the timed step's device ms under the search that ran in it. */
@@ -484,9 +490,9 @@ int ngridi_completion_enqueue(ngrid_sim *sim, ngridi_state *st);
  * lattice offset (NGRIDI_CHECK_HISTOGRAM bins), and *found (malloc'ed, the
  * caller frees it) the *found_count (id, other id, offset) triples outside
  * `window`, sorted, the offset packed x | y << 8 | z << 16 (each capped at
- * 255); *found_count is UINT32_MAX when there were more than
- * NGRIDI_EXACT_FOUND_CAP(n) (and *found NULL). */
-int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin,
+ * 255). When there were more than `capacity`, *found is NULL and
+ * *found_count says how many. */
+int ngridi_exact_contacts(ngrid_sim *sim, const int window[3], float skin, uint32_t capacity,
                           double hist[NGRIDI_CHECK_HISTOGRAM], uint32_t **found,
                           uint32_t *found_count);
 /* Whether a packed offset (as ngridi_exact_contacts lists) lies in window. */

@@ -98,6 +98,10 @@ int ngridi_param_check(ngrid_context *ctx, int param, int is_int, double value) 
     return NGRID_OK;
 }
 
+int ngridi_hard_contacts(const ngrid_sim *sim) {
+    return sim->iparam[NGRID_PARAM_INTEGRATOR - 100] == NGRID_INTEGRATOR_POSITION;
+}
+
 void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
     const double *f = sim->fparam;
 #define F(name) ((float)f[NGRID_PARAM_##name - 200])

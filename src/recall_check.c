@@ -355,6 +355,20 @@ static int read_velocities(ngrid_sim *sim, check_scratch *s) {
     return NGRID_OK;
 }
 
+/* The largest speed of vel (by id), in R per step. */
+static double fastest_per_step(const ngrid_sim *sim, const float *vel) {
+    uint32_t dims = sim->dims;
+    double fastest2 = 0.0;
+    for (size_t i = 0; i < sim->particle_count; i++) {
+        double v2 = 0.0;
+        for (uint32_t a = 0; a < dims; a++)
+            v2 += (double)vel[i * dims + a] * vel[i * dims + a];
+        if (v2 > fastest2) fastest2 = v2;
+    }
+    return sqrt(fastest2) * sim->fparam[NGRID_PARAM_TIME_STEP - 200] /
+           sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+}
+
 /* Host-side failures carry no message of their own. */
 static int host_status(ngrid_sim *sim, int status) {
     if (status == NGRID_ERR_OUT_OF_MEMORY)
@@ -480,6 +494,20 @@ static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, in
     return c->interval * 2 < NGRIDI_CHECK_EVERY_MAX ? c->interval * 2 : NGRIDI_CHECK_EVERY_MAX;
 }
 
+/* Hard contacts cannot wait a whole interval for a pair the completion did
+ * not list: one that closes unlisted passes into its partner (the 3D dam:
+ * 0.72 R with a check every 10 steps). The completion lists every pair
+ * within the skin of touching (completed_beyond; the skin at least what
+ * two particles close in a step), and the next check comes before two at
+ * the fastest one's speed, head-on, cover it (closing: in R per step). */
+static uint32_t hard_contact_interval(const ngrid_sim *sim, const check_choice *pick,
+                                      uint32_t interval, double skin, double closing) {
+    if (pick->fallback || !ngridi_hard_contacts(sim) || !(closing > 0.0)) return interval;
+    double covered = floor(skin / closing);
+    if (covered < 1.0) return 1;
+    return covered < (double)interval ? (uint32_t)covered : interval;
+}
+
 /* The host's exact contacts of a sample of particles, for a lattice the
  * device does not hold (a fresh placement, or none on the uniform grid). */
 static int sample_on_host(ngrid_sim *sim, check_scratch *s) {
@@ -539,17 +567,32 @@ static int host_part(ngrid_sim *sim, check_scratch *s, int sample_current,
     return NGRID_OK;
 }
 
-/* The exact check on the device, into a recall table; the pairs outside
- * the window it lists for the completion include those within the skin of
- * touching. */
-static int exact_table(ngrid_sim *sim, const int window[3], ngridi_recall_table *table,
-                       uint32_t **found, uint32_t *found_count) {
+/* The window beyond which the completion lists near pairs. Hard contacts:
+ * none, every near pair is listed, inside the window too, since the
+ * lattice moves between checks and a pair the window held at the check may
+ * leave it while still close (the 3D dam, least cost off: 0.29 R with the
+ * window's misses alone completed, 0.064 R with every near pair, as on the
+ * uniform grid). The list kernel skips those the window holds at the step. */
+static const int *completed_beyond(const ngrid_sim *sim, const int window[3]) {
+    static const int every[3] = {0, 0, 0};
+    return ngridi_hard_contacts(sim) ? every : window;
+}
+
+/* The exact check on the device, into a recall table; the pairs it lists
+ * for the completion include those within the skin of touching. */
+static int exact_table(ngrid_sim *sim, const int window[3], double skin_radii,
+                       ngridi_recall_table *table, uint32_t **found, uint32_t *found_count) {
     double hist[HISTOGRAM];
-    float skin = (float)(NGRIDI_CHECK_SKIN * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
-    int status = ngridi_exact_contacts(sim, window, skin, hist, found, found_count);
-    /* Too many near pairs to list: the contacts alone. */
-    if (status == NGRID_OK && *found_count == UINT32_MAX && skin > 0.0f)
-        status = ngridi_exact_contacts(sim, window, 0.0f, hist, found, found_count);
+    float skin = (float)(skin_radii * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
+    const int *beyond = completed_beyond(sim, window);
+    uint32_t capacity = NGRIDI_EXACT_FOUND_CAP(sim->particle_count);
+    int status = ngridi_exact_contacts(sim, beyond, skin, capacity, hist, found, found_count);
+    /* Too many near pairs to list: hard contacts get the room they need,
+     * else the contacts alone. */
+    if (status == NGRID_OK && !*found && ngridi_hard_contacts(sim))
+        status = ngridi_exact_contacts(sim, beyond, skin, *found_count, hist, found, found_count);
+    else if (status == NGRID_OK && !*found && skin > 0.0f)
+        status = ngridi_exact_contacts(sim, beyond, 0.0f, capacity, hist, found, found_count);
     if (status == NGRID_OK) ngridi_recall_table_fill(hist, table);
     return status;
 }
@@ -569,6 +612,12 @@ int ngridi_check_run(ngrid_sim *sim) {
     if (status == NGRID_OK) status = read_records(sim, &s);
     uint64_t steps_since = sim->steps_done - c->last_pos_step;
     double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
+    double closing = 0.0, skin = NGRIDI_CHECK_SKIN; /* R per step, R */
+    if (status == NGRID_OK && ngridi_hard_contacts(sim)) {
+        status = read_velocities(sim, &s);
+        if (status == NGRID_OK) closing = 2.0 * fastest_per_step(sim, s.vel);
+        if (closing > skin) skin = closing;
+    }
     /* With a recall target, the lattice in use is checked whole, on the
      * device, and the contacts beyond the window go to the exact completion;
      * without one (the check only re-shapes) a host sample does. */
@@ -578,7 +627,7 @@ int ngridi_check_run(ngrid_sim *sim) {
     uint32_t *found = NULL, found_count = 0;
     int on_device = valid && target > 0.0;
     if (status == NGRID_OK && on_device)
-        status = exact_table(sim, window_before, current, &found, &found_count);
+        status = exact_table(sim, window_before, skin, current, &found, &found_count);
     const ngridi_recall_table *fresh_table = NULL;
     uint32_t shape[3];
     if (status == NGRID_OK)
@@ -586,7 +635,7 @@ int ngridi_check_run(ngrid_sim *sim) {
             sim, host_part(sim, &s, valid && !on_device, current, shape, fresh, &fresh_table));
     if (status == NGRID_OK) {
         check_choice pick = choose(sim, valid, current, fresh_table);
-        if (pick.replace) status = read_velocities(sim, &s);
+        if (pick.replace && !s.vel) status = read_velocities(sim, &s);
         if (status == NGRID_OK && pick.replace)
             status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
         if (status == NGRID_OK) status = ngridi_sim_set_window(sim, pick.window);
@@ -600,14 +649,17 @@ int ngridi_check_run(ngrid_sim *sim) {
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && recheck) {
             free(found);
             found = NULL;
-            status = exact_table(sim, pick.window, fresh, &found, &found_count);
+            status = exact_table(sim, pick.window, skin, fresh, &found, &found_count);
             if (status == NGRID_OK) pick.estimate = ngridi_window_recall(fresh, pick.window);
         }
         if (status == NGRID_OK && target > 0.0 && !pick.fallback && found)
-            status = hand_to_completion(sim, found, found_count, pick.window);
+            status =
+                hand_to_completion(sim, found, found_count, completed_beyond(sim, pick.window));
         if (status == NGRID_OK) {
-            c->interval =
-                next_interval(sim, &pick, was_fallback, window_before, moved, steps_since);
+            c->interval = hard_contact_interval(
+                sim, &pick,
+                next_interval(sim, &pick, was_fallback, window_before, moved, steps_since), skin,
+                closing);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
             c->estimate = pick.estimate;

@@ -307,12 +307,11 @@ static ngrid_sim *stress_sim(ngrid_context *ctx, uint32_t dims, int method, int 
     return sim;
 }
 
-/* The stress rows' targets, short, on the exact uniform grid (the stress
- * default): the long run for 1,000 steps (the collapse and its settling;
- * the full row runs --long-steps) and the dam. The stress's dam row runs
- * the neighborhood grid, whose window misses contacts in the collapse
- * (0.24-0.30 R measured), and the injection row fails its target (README,
- * "Design notes"): neither is here. */
+/* The stress rows' targets, short: on the exact uniform grid (the stress
+ * default) the long run for 1,000 steps (the collapse and its settling;
+ * the full row runs --long-steps) and the dam; the dam on the neighborhood
+ * grid too (the stress's dam row). The injection row fails its target
+ * (README, "Design notes"): it is not here. */
 static void test_stress_rows_short(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_PAPER);
@@ -320,6 +319,14 @@ static void test_stress_rows_short(void **state) {
     ngrid_sim_destroy(sim);
     sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_DAM);
     watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ug");
+    ngrid_sim_destroy(sim);
+    /* The window's path (no timed fallback to the uniform grid): every near
+     * pair is completed, and checked again before it can close
+     * (recall_check.c, hard contacts; 1.77 R when only the window's misses
+     * were completed, every 10 steps). */
+    sim = stress_sim(ctx, 3, NGRID_METHOD_NEIGHBORHOOD_GRID, NGRID_SCENE_DAM);
+    ngt_set_i(ctx, sim, NGRID_PARAM_LEAST_COST, 0);
+    watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ng");
     ngrid_sim_destroy(sim);
 }
 

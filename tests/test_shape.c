@@ -282,12 +282,14 @@ static int neighbouring_cells(const float *p, const float *q, double radius, dou
  * list of the pairs outside an uneven window that touch or come within the
  * skin of it (those in neighbouring grid cells), equal a brute force over
  * the lattice read back, pair by pair; and the lattice is left as it was. */
-static void test_exact_check_equals_brute(void **state) {
+static void exact_check_equals_brute(void **state, int hard) {
     ngrid_context *ctx = ngt_ctx(state);
     const uint32_t n = 3000;
     const int window[3] = {3, 2, 3};
     ngrid_sim *sim = ngt_sim_create(ctx, n, 3);
     NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_NG_RADIUS, 1));
+    if (hard)
+        NGT_OK(ctx, ngrid_sim_set_param_i(sim, NGRID_PARAM_INTEGRATOR, NGRID_INTEGRATOR_POSITION));
     float *pos = ngt_alloc(sizeof(float) * n * 3);
     ngt_random_state(17, n, 3, -0.3f, 0.3f, 0.0f, pos, NULL); /* ~2 contacts each */
     NGT_OK(ctx, ngrid_sim_write_state(sim, pos, NULL, n));
@@ -297,25 +299,28 @@ static void test_exact_check_equals_brute(void **state) {
     for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
         want[b] = 0.0;
     uint32_t *found = NULL, count = 0;
-    const float two_r = 2.0f / 64.0f, skin = 0.25f * two_r, reach = two_r + skin;
-    NGT_OK(ctx, ngridi_exact_contacts(sim, window, skin, hist, &found, &count));
-    assert_true(count != UINT32_MAX && found != NULL); /* within the list's capacity */
+    const float two_r = 2.0f / 64.0f, skin = (hard ? 0.5f : 0.25f) * two_r, reach = two_r + skin;
+    NGT_OK(ctx, ngridi_exact_contacts(sim, window, skin, NGRIDI_EXACT_FOUND_CAP(n), hist, &found,
+                                      &count));
+    assert_true(found != NULL); /* within the list's capacity */
     ngt_lattice after = ngt_read_lattice(ctx, sim);
     assert_memory_equal(after.pos4, l.pos4, sizeof(float) * 4 * l.cells);
     ngt_free_lattice(&after);
     uint32_t *cell_of = ngt_alloc(sizeof(uint32_t) * n);
     for (uint32_t c = 0; c < l.cells; c++)
         if (ngt_cell_id(&l, c) < n) cell_of[ngt_cell_id(&l, c)] = c;
-    uint32_t listed = 0, inside = 0, near = 0, lx = l.shape[0], ly = l.shape[1];
+    uint32_t listed = 0, inside = 0, near = 0, beyond_block = 0, lx = l.shape[0], ly = l.shape[1];
     for (uint32_t i = 0; i < n; i++)
         for (uint32_t j = 0; j < n; j++) {
             uint32_t a = cell_of[i], b = cell_of[j];
             const float *p = &l.pos4[(size_t)a * 4], *q = &l.pos4[(size_t)b * 4];
             float rx = q[0] - p[0], ry = q[1] - p[1], rz = q[2] - p[2];
             int touch = i != j && ngt_contact(p, q, 3, two_r);
-            int close = rx * rx + ry * ry + rz * rz < reach * reach &&
-                        neighbouring_cells(p, q, two_r / 2.0, -1.0);
+            int within = rx * rx + ry * ry + rz * rz < reach * reach;
+            int blocked = !neighbouring_cells(p, q, two_r / 2.0, -1.0);
+            int close = within && (hard || !blocked);
             if (i == j || (!touch && !close)) continue;
+            beyond_block += (uint32_t)blocked;
             int dx = abs((int)(a % lx) - (int)(b % lx));
             int dy = abs((int)(a / lx % ly) - (int)(b / lx % ly));
             int dz = abs((int)(a / (lx * ly)) - (int)(b / (lx * ly)));
@@ -339,6 +344,14 @@ static void test_exact_check_equals_brute(void **state) {
     assert_int_equal(listed, count);
     /* Both sides of the window, and near pairs, were tested. */
     assert_true(count > 100 && inside > 100 && near > 100);
+    /* Hard contacts: near pairs two grid cells apart were found too. */
+    assert_true(!hard || beyond_block > 10);
+    /* Past the capacity: no list, and how many there were (what a caller
+     * grows the capacity to). */
+    uint32_t *none = NULL, past = 0;
+    NGT_OK(ctx, ngridi_exact_contacts(sim, window, skin, count - 1, hist, &none, &past));
+    assert_null(none);
+    assert_int_equal(past, count);
     for (int b = 0; b < NGRIDI_CHECK_HISTOGRAM; b++)
         assert_true(hist[b] == want[b]);
     free(hist);
@@ -349,6 +362,12 @@ static void test_exact_check_equals_brute(void **state) {
     ngt_free_lattice(&l);
     ngrid_sim_destroy(sim);
 }
+
+static void test_exact_check_equals_brute(void **state) { exact_check_equals_brute(state, 0); }
+
+/* With NGRID_INTEGRATOR_POSITION (hard contacts) every pair within the
+ * skin is found, though two grid cells apart: the search is widened. */
+static void test_exact_check_hard_contacts(void **state) { exact_check_equals_brute(state, 1); }
 
 /* With a recall target the window's misses are completed: after a check,
  * the step's contacts per particle (window + completion) equal a brute
@@ -481,6 +500,7 @@ int main(void) {
         cmocka_unit_test(test_collapse_holds_recall_target),
         cmocka_unit_test(test_fallback_and_fixed_radius),
         cmocka_unit_test(test_exact_check_equals_brute),
+        cmocka_unit_test(test_exact_check_hard_contacts),
         cmocka_unit_test(test_completion_finds_every_contact),
         cmocka_unit_test(test_check_interval_follows_motion),
         cmocka_unit_test(test_least_cost),

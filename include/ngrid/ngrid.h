@@ -145,7 +145,12 @@ NGRID_API const char *ngrid_method_name(int method);
  *   sets: each step the method lists, per particle, the partners whose
  *   straight-line relative motion over dt comes within 2.25R (once per
  *   step: a contact between two particles that were farther apart at the
- *   step's start waits for the next step); it predicts p* = p + dt*v after
+ *   step's start waits for the next step; on the neighborhood grid with a
+ *   recall target the recall check hands every pair within max(0.5 R, what
+ *   the fastest particle closes head-on in a step) of touching to the exact
+ *   completion, not only the window's misses, and comes again before such
+ *   a pair can close that gap, every step while particles move fast); it
+ *   predicts p* = p + dt*v after
  *   v += g*dt, GLOBAL_DAMPING and MAX_SPEED; then SOLVER_ITERATIONS Jacobi
  *   iterations project every listed contact to |relPos| >= 2R (compliance
  *   COMPLIANCE, 0 = rigid: XPBD with alpha = COMPLIANCE, so COMPLIANCE =
