@@ -100,6 +100,7 @@ typedef struct ngridi_position {
     cl_mem overflow;  /* one uint: partners dropped past cap, since creation */
     cl_mem max_speed; /* one float: the fastest record's speed (the uniform grid's reach) */
     uint32_t cap;
+    uint32_t substeps; /* of the step running; 0 between steps */
 } ngridi_position;
 
 /* Scratch of ngrid_sim_measure: a state to run searches on. */
@@ -149,7 +150,7 @@ struct ngrid_context {
 #define NGRIDI_METHOD_LAST NGRID_METHOD_BRUTE_FORCE
 
 /* Integer parameters, by index NGRID_PARAM_x - 100. */
-enum { NGRIDI_IPARAMS = 12 };
+enum { NGRIDI_IPARAMS = 13 };
 /* Float parameters, by index NGRID_PARAM_x - 200. */
 enum { NGRIDI_FPARAMS = 20 };
 
@@ -506,6 +507,8 @@ void ngridi_completion_release(ngrid_sim *sim);
 
 /* NGRID_PARAM_SOLVER_ITERATIONS's default (measured: README, "Integrators"). */
 #define NGRIDI_SOLVER_ITERATIONS 16
+/* NGRID_PARAM_MAX_SUBSTEPS's default (measured: README, "Design notes"). */
+#define NGRIDI_MAX_SUBSTEPS 16
 
 /* One NGRID_INTEGRATOR_POSITION step of st: the method's list, predict,
  * NGRID_PARAM_SOLVER_ITERATIONS Jacobi iterations, finalize. */

@@ -29,6 +29,7 @@ static const param_info PARAMS[] = {
     {NGRID_PARAM_LEAST_COST, "LEAST_COST", 1, 0, 1, 1, 1},
     {NGRID_PARAM_SOLVER_ITERATIONS, "SOLVER_ITERATIONS", 1, 1, 256, NGRIDI_SOLVER_ITERATIONS,
      NGRIDI_SOLVER_ITERATIONS},
+    {NGRID_PARAM_MAX_SUBSTEPS, "MAX_SUBSTEPS", 1, 1, 256, NGRIDI_MAX_SUBSTEPS, NGRIDI_MAX_SUBSTEPS},
     {NGRID_PARAM_TIME_STEP, "TIME_STEP", 0, 1e-6, 10, 0.5, 0.5},
     {NGRID_PARAM_PARTICLE_RADIUS, "PARTICLE_RADIUS", 0, 1e-6, 1, 1.0 / 64, 1.0 / 512},
     {NGRID_PARAM_SPRING, "SPRING", 0, 0, 100, 0.5, 0.5},
@@ -126,6 +127,13 @@ void ngridi_physics_from_sim(const ngrid_sim *sim, ngridi_physics *out) {
     out->max_speed = F(MAX_SPEED);
     out->particle_count = sim->particle_count;
 #undef F
+    /* A POSITION substep's physics: dt/n, and the damping that n of them
+     * compound to the step's. */
+    uint32_t substeps = sim->position.substeps;
+    if (substeps > 1) {
+        out->time_step = (float)(f[NGRID_PARAM_TIME_STEP - 200] / substeps);
+        out->global_damping = (float)pow(f[NGRID_PARAM_GLOBAL_DAMPING - 200], 1.0 / substeps);
+    }
     int64_t integrator = sim->iparam[NGRID_PARAM_INTEGRATOR - 100];
     out->kick = integrator == NGRID_INTEGRATOR_VERLET && !sim->verlet_started ? 0.5f : 1.0f;
     out->walls = (uint32_t)sim->iparam[NGRID_PARAM_WALLS - 100];

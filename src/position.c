@@ -1,9 +1,12 @@
 /* NGRID_INTEGRATOR_POSITION: the method lists each record's partners once
- * per step (its search in list mode), then predict, K Jacobi iterations
+ * per substep (its search in list mode), then predict, K Jacobi iterations
  * over the records that solve for the velocities, K more that stabilize
  * (predicted positions ping-pong between buffers; the solve's result stays
  * for finalize) and finalize (cl/position.cl). Records keep the method's
- * order for the whole step, so the listed record indices stay valid. */
+ * order for the whole substep, so the listed record indices stay valid. A
+ * step runs as many substeps as its fastest particle needs (usually 1). */
+#include <math.h>
+
 #include "method.h"
 
 /* Partners a record lists: 3D spheres touch at most 12 others, 2D discs 6;
@@ -136,12 +139,11 @@ static int finalize(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *phys
     return status;
 }
 
-/* The step: list, predict into pred[0], solve (pred[0] and pred[1]); when
- * rigid, stabilize from the solve's result into pred[2] and the other one
- * (cl/position.cl: the split impulse; compliant contacts solve to 2R). */
-int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
-    int status = reserve(sim);
-    if (status == NGRID_OK) status = ngridi_method_list(sim, st, method);
+/* A (sub)step: list, predict into pred[0], solve (pred[0] and pred[1]);
+ * when rigid, stabilize from the solve's result into pred[2] and the other
+ * one (cl/position.cl: the split impulse; compliant contacts solve to 2R). */
+static int substep(ngrid_sim *sim, ngridi_state *st, int method) {
+    int status = ngridi_method_list(sim, st, method);
     ngridi_physics phys;
     ngridi_physics_from_sim(sim, &phys);
     int64_t iterations = sim->iparam[NGRID_PARAM_SOLVER_ITERATIONS - 100];
@@ -154,6 +156,43 @@ int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
     if (status == NGRID_OK && rigid)
         status = iterate(sim, 1, iterations, solved, 2, 1 - solved, &stable);
     if (status == NGRID_OK) status = finalize(sim, st, &phys, solved, stable);
+    return status;
+}
+
+/* Most of R the fastest particle moves in one substep: the list follows
+ * straight paths over a substep, so a contact met after a deflection within
+ * it goes unlisted (measured: README, "Design notes", the injection). */
+#define SUBSTEP_TRAVEL 0.25
+
+/* Substeps for this step: ceil(fastest speed * dt / (SUBSTEP_TRAVEL R)),
+ * 1 .. NGRID_PARAM_MAX_SUBSTEPS; the speed is read back (one float). */
+static int substep_count(ngrid_sim *sim, const ngridi_state *st, uint32_t *count) {
+    int64_t most = sim->iparam[NGRID_PARAM_MAX_SUBSTEPS - 100];
+    *count = 1;
+    if (most <= 1) return NGRID_OK;
+    cl_mem fastest;
+    int status = ngridi_position_max_speed(sim, st, &fastest);
+    cl_float speed = 0.0f;
+    if (status == NGRID_OK)
+        NGRIDI_CL(sim->ctx, clEnqueueReadBuffer(sim->ctx->queue, fastest, CL_TRUE, 0, sizeof speed,
+                                                &speed, 0, NULL, NULL));
+    double travel = speed * sim->fparam[NGRID_PARAM_TIME_STEP - 200] /
+                    (SUBSTEP_TRAVEL * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
+    double want = ceil(travel);
+    /* !(want >= 1): a speed of 0, or not finite (the predict clamps nothing). */
+    *count = !(want >= 1.0) ? 1u : want >= (double)most ? (uint32_t)most : (uint32_t)want;
+    return status;
+}
+
+/* The step: as many substeps of dt/n as its fastest particle needs. */
+int ngridi_position_step(ngrid_sim *sim, ngridi_state *st, int method) {
+    int status = reserve(sim);
+    uint32_t count = 1;
+    if (status == NGRID_OK) status = substep_count(sim, st, &count);
+    sim->position.substeps = count;
+    for (uint32_t k = 0; k < count && status == NGRID_OK; k++)
+        status = substep(sim, st, method);
+    sim->position.substeps = 0;
     return status;
 }
 

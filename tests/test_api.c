@@ -96,7 +96,7 @@ static void test_param_bounds_misuse(void **state) {
     assert_int_equal(ngrid_param_bounds(NGRID_PARAM_NG_RADIUS, NULL, &hi), NGRID_ERR_INVALID_ARG);
     assert_int_equal(ngrid_param_bounds(NGRID_PARAM_NG_RADIUS, &lo, NULL), NGRID_ERR_INVALID_ARG);
     assert_int_equal(ngrid_param_bounds(NGRID_PARAM_NG_RADIUS, NULL, NULL), NGRID_ERR_INVALID_ARG);
-    const int unknown[] = {-1, 0, 99, 112, 199, 220, 300, INT_MAX, INT_MIN};
+    const int unknown[] = {-1, 0, 99, 113, 199, 220, 300, INT_MAX, INT_MIN};
     for (size_t i = 0; i < sizeof unknown / sizeof unknown[0]; i++) {
         assert_int_equal(ngrid_param_bounds(unknown[i], &lo, &hi), NGRID_ERR_INVALID_ARG);
     }
@@ -281,7 +281,7 @@ static void test_unknown_enums(void **state) {
         assert_int_equal(ngrid_sim_load_scene(sim, scenes[i], 1), NGRID_ERR_INVALID_ARG);
         NGT_EXPECT_ERRMSG(ctx);
     }
-    const int params[] = {-1, 0, 99, 112, 150, 199, 220, 300, INT_MAX};
+    const int params[] = {-1, 0, 99, 113, 150, 199, 220, 300, INT_MAX};
     for (size_t i = 0; i < sizeof params / sizeof params[0]; i++) {
         assert_int_equal(ngrid_sim_set_param_i(sim, params[i], 1), NGRID_ERR_INVALID_ARG);
         assert_int_equal(ngrid_sim_set_param_f(sim, params[i], 1.0), NGRID_ERR_INVALID_ARG);

@@ -533,6 +533,8 @@ static void test_rejections_keep_state(void **state) {
             {99, 1},
             {NGRID_PARAM_SOLVER_ITERATIONS, 0},
             {NGRID_PARAM_SOLVER_ITERATIONS, 257},
+            {NGRID_PARAM_MAX_SUBSTEPS, 0},
+            {NGRID_PARAM_MAX_SUBSTEPS, 257},
             {100 + NGRIDI_IPARAMS, 1},
         };
         for (size_t i = 0; i < sizeof bad_i / sizeof bad_i[0]; i++) {

@@ -3,9 +3,10 @@
  * - A resting stack (a 3D column and a 2D pile, every method) stays within
  *   0.05 R of overlap for 2,000 steps at the sample's time step.
  * - A head-on impact at 5 x 2R/dt per particle neither tunnels (the pair
- *   keeps its order along the axis) nor explodes (finite, no speed above
- *   the impact's), on the methods whose neighbour sets reach that far in
- *   one step (brute force, the neighborhood grid).
+ *   keeps its order along the axis, and stays 2R apart within 5%) nor
+ *   explodes (finite, no speed above the impact's), on the methods whose
+ *   neighbour sets reach that far in one step (brute force, the
+ *   neighborhood grid).
  * - With COMPLIANCE = 1/SPRING (physical) and no damping, POSITION is the
  *   implicit spring: on a two-particle collision it agrees with the
  *   converged explicit (SYMPLECTIC_EULER, dt = 1/512) trajectory after the
@@ -13,6 +14,8 @@
  * - The stress rows' short versions: the 3D paper scene's long run
  *   (penetration < 0.1 R) and the dam (< 0.25 R), 0 non-finite and 0
  *   escaped.
+ * - A follower behind a leader that a wall stops within the step does not
+ *   land on it: substeps list the pair anew (one list per step does not).
  * - A pair at rest pressed onto the ceiling or under the collider (the
  *   upper one on the surface, the lower overlapping it by 1 R) is apart
  *   within 0.05 R after one step: the blocked share goes to the free one.
@@ -155,20 +158,74 @@ static void test_head_on_impact(void **state) {
                 NGT_OK(ctx, ngrid_sim_step(sim, 1));
                 expect_sound(ctx, sim, what, s);
                 NGT_OK(ctx, ngrid_sim_read_state(sim, pos, vel, 2));
-                /* Tunnelling: A passed B. Overlap: closer than 2R (5%). */
-                float gap = pos[dims] - pos[0];
-                if (!(gap > 2.0f * radius * 0.95f))
-                    fail_msg("%s, step %d: x_B - x_A = %g (2R = %g): tunnelled or overlapping",
-                             what, s, (double)gap, 2.0 * radius);
+                /* Tunnelling: A passed B. Overlap: closer than 2R (5%). The
+                 * pair may slide apart sideways (it met 0.01 R off-axis). */
+                float gap = pos[dims] - pos[0], distance2 = 0.0f;
+                for (uint32_t a = 0; a < dims; a++)
+                    distance2 += (pos[dims + a] - pos[a]) * (pos[dims + a] - pos[a]);
+                if (!(gap > 0.0f))
+                    fail_msg("%s, step %d: x_B - x_A = %g: tunnelled", what, s, (double)gap);
+                if (!(distance2 > 4.0f * radius * radius * 0.95f * 0.95f))
+                    fail_msg("%s, step %d: %g apart (2R = %g): overlapping", what, s,
+                             (double)sqrtf(distance2), 2.0 * radius);
                 for (uint32_t a = 0; a < 2 * dims; a++)
                     if (!(fabsf(vel[a]) <= speed * 1.0001f))
                         fail_msg("%s, step %d: velocity component %g above the impact's %g", what,
                                  s, (double)vel[a], (double)speed);
             }
-            printf("  %s: apart by %.3f R after 20 steps, vx %.3g / %.3g\n", what,
-                   (double)((pos[dims] - pos[0]) / radius), (double)vel[0], (double)vel[dims]);
+            printf("  %s: x_B - x_A %.3f R after 20 steps, vx %.3g / %.3g, vy %.3g / %.3g\n", what,
+                   (double)((pos[dims] - pos[0]) / radius), (double)vel[0], (double)vel[dims],
+                   (double)vel[1], (double)vel[dims + 1]);
             ngrid_sim_destroy(sim);
         }
+    }
+}
+
+/* ---- a follower behind a leader that a wall stops ---- */
+
+/* Two particles at IMPACT_SPEED toward the +x wall, the follower
+ * FOLLOW_GAP R behind, the leader 4 R from where it touches the wall:
+ * their relative motion is 0, so a list taken once at the step's start
+ * has not got the pair when the wall stops the leader within the step
+ * and the follower lands on it. With substeps (the default) each one
+ * lists anew; one list per step (MAX_SUBSTEPS 1) lets it through. The
+ * largest overlap over FOLLOW_STEPS steps, in R. */
+#define FOLLOW_GAP 2.42
+#define FOLLOW_STEPS 4
+static double follower_overlap(ngrid_context *ctx, int method, int64_t max_substeps) {
+    ngrid_sim *sim = position_sim(ctx, 2, 3, method);
+    ngt_set_f(ctx, sim, NGRID_PARAM_GRAVITY_Y, 0.0);
+    ngt_set_i(ctx, sim, NGRID_PARAM_MAX_SUBSTEPS, max_substeps);
+    float radius = ngt_radius(sim);
+    float speed = (float)(IMPACT_SPEED * 2.0 * radius / 0.5);
+    float lead = 1.0f - 5.0f * radius;
+    float pos[6] = {lead, 0, 0, lead - (float)FOLLOW_GAP * radius, 0, 0};
+    float vel[6] = {speed, 0, 0, speed, 0, 0};
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, 2));
+    double worst = 0.0;
+    for (int s = 1; s <= FOLLOW_STEPS; s++) {
+        NGT_OK(ctx, ngrid_sim_step(sim, 1));
+        expect_sound(ctx, sim, "follower", s);
+        worst = fmax(worst, ngt_metric(ctx, sim, NGRID_METRIC_MAX_PENETRATION));
+    }
+    ngrid_sim_destroy(sim);
+    return worst;
+}
+
+static void test_follower_substeps(void **state) {
+    ngrid_context *ctx = ngt_ctx(state);
+    const int methods[] = {NGRID_METHOD_UNIFORM_GRID, NGRID_METHOD_BRUTE_FORCE};
+    for (size_t m = 0; m < sizeof methods / sizeof methods[0]; m++) {
+        double substepped = follower_overlap(ctx, methods[m], NGRIDI_MAX_SUBSTEPS);
+        double once = follower_overlap(ctx, methods[m], 1);
+        printf("  follower at a wall, %s: max overlap %.4f R with substeps, %.4f R with one "
+               "list per step\n",
+               method_name(methods[m]), substepped, once);
+        if (!(substepped < 0.05))
+            fail_msg("%s: the follower overlaps its leader by %.4f R with substeps",
+                     method_name(methods[m]), substepped);
+        /* The case is a real one: without substeps the pair goes unlisted. */
+        assert_true(once > 0.5);
     }
 }
 
@@ -538,11 +595,17 @@ static void test_bad_input(void **state) {
 
 int main(void) {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bad_input),          cmocka_unit_test(test_deterministic),
-        cmocka_unit_test(test_overflow_counted),   cmocka_unit_test(test_pair_agrees_with_explicit),
-        cmocka_unit_test(test_head_on_impact),     cmocka_unit_test(test_resting_stack),
-        cmocka_unit_test(test_stress_rows_short),  cmocka_unit_test(test_listed_once_per_step),
-        cmocka_unit_test(test_pressed_on_surface), cmocka_unit_test(test_pile_2d_at_rest),
+        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_deterministic),
+        cmocka_unit_test(test_overflow_counted),
+        cmocka_unit_test(test_pair_agrees_with_explicit),
+        cmocka_unit_test(test_head_on_impact),
+        cmocka_unit_test(test_follower_substeps),
+        cmocka_unit_test(test_resting_stack),
+        cmocka_unit_test(test_stress_rows_short),
+        cmocka_unit_test(test_listed_once_per_step),
+        cmocka_unit_test(test_pressed_on_surface),
+        cmocka_unit_test(test_pile_2d_at_rest),
     };
     return cmocka_run_group_tests_name("position", tests, ngt_group_setup, ngt_group_teardown);
 }

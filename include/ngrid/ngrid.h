@@ -242,6 +242,16 @@ NGRID_API const char *ngrid_method_name(int method);
  * the uniform grid only where no window can meet the target: the same run
  * repeats bit for bit. */
 #define NGRID_PARAM_LEAST_COST 111
+/* Most substeps NGRID_INTEGRATOR_POSITION splits a step into, 1..256
+ * (default 16; 1: one list and solve per step). A step whose fastest
+ * particle would move more than R/4 runs n = ceil(4*speed*dt/R) substeps
+ * of dt/n, up to this, each listing and solving anew (GLOBAL_DAMPING
+ * applied as its n-th root), so that a contact a fast particle meets
+ * after a deflection within the step is listed before it closes. Slower
+ * steps run one, so a scene that moves less pays only for reading the
+ * fastest speed back each step; one fast particle makes the whole step
+ * substep. */
+#define NGRID_PARAM_MAX_SUBSTEPS 112
 
 /* Scenes (ngrid_sim_load_scene). */
 #define NGRID_SCENE_PAPER 1     /* the NVIDIA sample's cubic lattice, jittered */

@@ -14,7 +14,7 @@
 #define OPTS_ANY (OPT(CSV) | OPT(QUIET) | OPT(HELP) | OPT(VERSION))
 #define OPTS_RUNS                                                                                  \
     (OPTS_ANY | OPT(DEVICE) | OPT(DIMS) | OPT(SEED) | OPT(BOX) | OPT(INTEGRATOR) | OPT(LATTICE) |  \
-     OPT(SAMPLE_EVERY))
+     OPT(SAMPLE_EVERY) | OPT(MAX_SUBSTEPS))
 #define OPTS_TIMED (OPT(STEPS) | OPT(WARMUP) | OPT(TAIL))
 #define OPTS_NG (OPT(RADIUS) | OPT(SORT) | OPT(PASSES) | OPT(RECALL_TARGET))
 
@@ -138,6 +138,8 @@ void bench_print_help(void) {
         "  --integrator NAME   euler|symplectic|verlet|position (default euler, the paper's;\n"
         "                      stress: all four unless given; pareto: the others get rows\n"
         "                      of their own on the defaults and the uniform grid)\n"
+        "  --max-substeps K    POSITION's NGRID_PARAM_MAX_SUBSTEPS, 1..256 (default: the\n"
+        "                      library's, 16): most substeps a fast step is split into\n"
         "  --csv PATH          where the CSV goes; - is stdout (default -; also for devices)\n"
         "  -q, --quiet         no progress on stderr (warnings and errors still print)\n"
         "  -h, --help          this text\n"

@@ -53,6 +53,7 @@ static const struct opt_spec opt_specs[] = {
     {"--lattice", BENCH_OPT_LATTICE, 1},
     {"--box", BENCH_OPT_BOX, 1},
     {"--integrator", BENCH_OPT_INTEGRATOR, 1},
+    {"--max-substeps", BENCH_OPT_MAX_SUBSTEPS, 1},
     {"-q", BENCH_OPT_QUIET, 0},
     {"--quiet", BENCH_OPT_QUIET, 0},
     {"--table1", BENCH_OPT_TABLE1, 0},
@@ -212,6 +213,9 @@ static int set_option(const struct opt_spec *spec, const char *value, bench_opti
         return parse_int_option(spec->name, value, lo, hi, &opt->passes);
     case BENCH_OPT_INTEGRATOR:
         return parse_name_option(spec->name, value, &tool_integrators, &opt->integrator);
+    case BENCH_OPT_MAX_SUBSTEPS:
+        int_bounds(NGRID_PARAM_MAX_SUBSTEPS, 1, 256, &lo, &hi);
+        return parse_int_option(spec->name, value, lo, hi, &opt->max_substeps);
     case BENCH_OPT_QUIET: opt->quiet = 1; return 0;
     case BENCH_OPT_TABLE1: opt->table1 = 1; return 0;
     case BENCH_OPT_COUNTS: return parse_counts(value, opt);
@@ -275,6 +279,7 @@ static void set_defaults(const bench_command *cmd, bench_options *opt) {
     opt->mib = BENCH_DEFAULT_ROOFLINE_MIB;
     opt->box = SCENE_BOX_SCALED;
     opt->lattice = 0;
+    opt->max_substeps = 0;
     if (cmd->defaults) cmd->defaults(opt);
 }
 

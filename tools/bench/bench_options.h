@@ -32,6 +32,7 @@ enum bench_opt {
     BENCH_OPT_BOX,
     BENCH_OPT_RECALL_TARGET,
     BENCH_OPT_LATTICE,
+    BENCH_OPT_MAX_SUBSTEPS,
     BENCH_OPT_HELP,   /* taken by every command */
     BENCH_OPT_VERSION /* likewise */
 };
@@ -101,7 +102,8 @@ typedef struct bench_options {
     int radius_given;      /* --radius was given: a fixed radius */
     double recall_target;  /* --recall-target, with recall_target_given */
     int recall_target_given;
-    int lattice; /* --lattice: NGRID_LATTICE_*; 0 leaves the library's default */
+    int lattice;      /* --lattice: NGRID_LATTICE_*; 0 leaves the library's default */
+    int max_substeps; /* --max-substeps: NGRID_PARAM_MAX_SUBSTEPS; 0 leaves the library's */
 } bench_options;
 
 /* One subcommand: a row of the table in bench_commands.c, the one place

@@ -29,6 +29,7 @@ bench_config bench_config_from_options(const bench_options *opt, int method, uin
                                                  : -1.0;
     cfg.target_implied = !opt->recall_target_given && opt->radius_given;
     cfg.integrator = opt->integrator;
+    cfg.max_substeps = opt->max_substeps;
     cfg.dims = opt->dims;
     cfg.scene = opt->scene;
     cfg.particles = particles;
@@ -190,6 +191,12 @@ static int open_sim(struct run *r, bench_result *out) {
     if (status == NGRID_OK)
         status = set_i(r, NGRID_PARAM_INTEGRATOR, c->integrator, "integrator",
                        tool_integrator_name(c->integrator));
+    if (status == NGRID_OK && c->max_substeps > 0) {
+        char text[16];
+        snprintf(text, sizeof(text), "%d", c->max_substeps);
+        status =
+            set_newer(r, NGRID_PARAM_MAX_SUBSTEPS, 0, c->max_substeps, 0, "max substeps", text);
+    }
     if (status == NGRID_OK)
         status = scene_box_apply(r->sim, c->box, c->particles, c->dims, c->box_half, &half, r->what,
                                  sizeof(r->what));

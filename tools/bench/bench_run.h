@@ -24,6 +24,7 @@ typedef struct bench_config {
     double recall_target; /* >= 0: NGRID_PARAM_RECALL_TARGET; < 0: the library's default */
     int target_implied;   /* recall_target is the 0 a fixed --radius implies, not asked */
     int integrator;
+    int max_substeps; /* NGRID_PARAM_MAX_SUBSTEPS; 0: the library's default */
     int dims;
     int scene;
     uint32_t particles;

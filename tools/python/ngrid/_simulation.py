@@ -275,6 +275,8 @@ class Simulation:
                            "(the position-level contact solver)")
     solver_iterations = _IntParam("SOLVER_ITERATIONS", "Jacobi iterations per step of POSITION, "
                                   "1..256")
+    max_substeps = _IntParam("MAX_SUBSTEPS", "most substeps POSITION splits a fast step into, "
+                             "1..256 (default 16; 1: none)")
     shape = _IntParam("SHAPE", "SPHERE (circle in 2D; default) or BOX (axis-aligned, half-size R)")
     specialize = _IntParam("SPECIALIZE", "1: kernels specialized to the scene's features; 0: "
                            "generic kernels")
