@@ -105,21 +105,10 @@ __kernel void ngrid_cell_ranges(__global const uint *keys, __global uint *cell_f
         cell_first[c] = i;
 }
 
-/* The 3x3 (x3) block of grid cells around p's, clipped to the grid: the
- * inclusive bounds per axis (z 0..0 in 2D). */
+/* The 3x3 (x3) block of grid cells around p's, clipped to the grid. */
 inline void cell_block(float4 p, ngridi_grid G, int *x0, int *x1, int *y0, int *y1, int *z0,
                        int *z1) {
-    int4 c = grid_cell(p, G);
-    *x0 = max(c.x - 1, 0);
-    *x1 = min(c.x + 1, (int)G.size[0] - 1);
-    *y0 = max(c.y - 1, 0);
-    *y1 = min(c.y + 1, (int)G.size[1] - 1);
-#if NG_DIMS == 3
-    *z0 = max(c.z - 1, 0);
-    *z1 = min(c.z + 1, (int)G.size[2] - 1);
-#else
-    *z0 = *z1 = 0;
-#endif
+    grid_block(p, G, 1, x0, x1, y0, y1, z0, z1);
 }
 
 /* Collide against every particle of the 3^d cells around (clamped at the
@@ -198,14 +187,8 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
     if (id >= P.particle_count) return;
     uint own = cell_of[id];
     int ox = (int)(own % lx), oy = (int)((own / lx) % ly), oz = (int)(own / (lx * ly));
-    int4 c = grid_cell(p, G);
-    int x0 = max(c.x - block, 0), x1 = min(c.x + block, (int)G.size[0] - 1);
-    int y0 = max(c.y - block, 0), y1 = min(c.y + block, (int)G.size[1] - 1);
-#if NG_DIMS == 3
-    int z0 = max(c.z - block, 0), z1 = min(c.z + block, (int)G.size[2] - 1);
-#else
-    int z0 = 0, z1 = 0;
-#endif
+    int x0, x1, y0, y1, z0, z1;
+    grid_block(p, G, block, &x0, &x1, &y0, &y1, &z0, &z1);
     float collide_dist = 2.0f * P.radius, reach = collide_dist + skin;
     for (int z = z0; z <= z1; z++) {
         for (int y = y0; y <= y1; y++) {
@@ -249,16 +232,16 @@ inline void check_contacts(__global const float4 *pos, __global const uint *cell
 __kernel void ngrid_hash_check(__global const float4 *pos, __global const uint *cell_first,
                                uint records, ngridi_grid G, ngridi_physics P,
                                __global const uint *cell_of, uint lx, uint ly, int4 window,
-                               float skin, int block, __global uint *bins,
-                               __global uint *found, __global uint *found_count, uint capacity) {
+                               float skin, int block, __global uint *bins, __global uint *found,
+                               __global uint *found_count, uint capacity) {
     __local uint hist[CHECK_HISTOGRAM];
     uint i = get_global_id(0), at = get_local_id(0), group = get_local_size(0);
     for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         hist[b] = 0u;
     barrier(CLK_LOCAL_MEM_FENCE);
     if (i < records)
-        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, skin, block, hist,
-                       found, found_count, capacity);
+        check_contacts(pos, cell_first, i, G, P, cell_of, lx, ly, window, skin, block, hist, found,
+                       found_count, capacity);
     barrier(CLK_LOCAL_MEM_FENCE);
     for (uint b = at; b < CHECK_HISTOGRAM; b += group)
         if (hist[b]) atomic_add(&bins[b], hist[b]);

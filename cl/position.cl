@@ -196,14 +196,8 @@ __kernel void ngrid_position_list_cells(__global const float4 *pos, __global con
         float speed = sqrt(dot_dims(dims_mask(v), dims_mask(v)));
         float reach = ceil((speed + max_speed[0]) * P.time_step * G.inv_cell);
         int extra = 1 + (int)fmin(reach, (float)POSITION_MAX_REACH_CELLS);
-        int4 c = grid_cell(p, G);
-        int x0 = max(c.x - extra, 0), x1 = min(c.x + extra, (int)G.size[0] - 1);
-        int y0 = max(c.y - extra, 0), y1 = min(c.y + extra, (int)G.size[1] - 1);
-#if NG_DIMS == 3
-        int z0 = max(c.z - extra, 0), z1 = min(c.z + extra, (int)G.size[2] - 1);
-#else
-        int z0 = 0, z1 = 0;
-#endif
+        int x0, x1, y0, y1, z0, z1;
+        grid_block(p, G, extra, &x0, &x1, &y0, &y1, &z0, &z1);
         for (int z = z0; z <= z1; z++)
             for (int y = y0; y <= y1; y++) {
                 uint row = grid_index((int4)(0, y, z, 0), G);
