@@ -613,7 +613,9 @@ int ngridi_check_run(ngrid_sim *sim) {
     uint64_t steps_since = sim->steps_done - c->last_pos_step;
     double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
     double closing = 0.0, skin = NGRIDI_CHECK_SKIN; /* R per step, R */
-    if (status == NGRID_OK && ngridi_hard_contacts(sim)) {
+    /* Hard contacts with a recall target (the completion runs): the skin
+     * from the fastest particle. */
+    if (status == NGRID_OK && ngridi_hard_contacts(sim) && target > 0.0) {
         status = read_velocities(sim, &s);
         if (status == NGRID_OK) closing = 2.0 * fastest_per_step(sim, s.vel);
         if (closing > skin) skin = closing;
