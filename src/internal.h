@@ -524,6 +524,8 @@ int ngridi_position_overflow(ngrid_sim *sim, uint32_t *dropped);
 int ngridi_position_list_args(ngrid_sim *sim, const ngridi_state *st, cl_kernel k, cl_uint *arg);
 /* Enqueues the fastest record's speed into *out (a one-float buffer). */
 int ngridi_position_max_speed(ngrid_sim *sim, const ngridi_state *st, cl_mem *out);
+/* That speed read back, in R per (whole) step. */
+int ngridi_position_fastest(ngrid_sim *sim, const ngridi_state *st, double *per_step);
 
 /* ---- scenes (scenes.c) ---- */
 

@@ -170,15 +170,9 @@ static int substep_count(ngrid_sim *sim, const ngridi_state *st, uint32_t *count
     int64_t most = sim->iparam[NGRID_PARAM_MAX_SUBSTEPS - 100];
     *count = 1;
     if (most <= 1) return NGRID_OK;
-    cl_mem fastest;
-    int status = ngridi_position_max_speed(sim, st, &fastest);
-    cl_float speed = 0.0f;
-    if (status == NGRID_OK)
-        NGRIDI_CL(sim->ctx, clEnqueueReadBuffer(sim->ctx->queue, fastest, CL_TRUE, 0, sizeof speed,
-                                                &speed, 0, NULL, NULL));
-    double travel = speed * sim->fparam[NGRID_PARAM_TIME_STEP - 200] /
-                    (SUBSTEP_TRAVEL * sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200]);
-    double want = ceil(travel);
+    double per_step = 0.0;
+    int status = ngridi_position_fastest(sim, st, &per_step);
+    double want = ceil(per_step / SUBSTEP_TRAVEL);
     /* !(want >= 1): a speed of 0, or not finite (the predict clamps nothing). */
     *count = !(want >= 1.0) ? 1u : want >= (double)most ? (uint32_t)most : (uint32_t)want;
     return status;

@@ -39,3 +39,17 @@ int ngridi_position_max_speed(ngrid_sim *sim, const ngridi_state *st, cl_mem *ou
     *out = sim->position.max_speed;
     return ngridi_enqueue(sim, k, group, group, NGRID_PHASE_GATHER);
 }
+
+int ngridi_position_fastest(ngrid_sim *sim, const ngridi_state *st, double *per_step) {
+    /* Also before the solver's first step (the recall check runs first). */
+    int status = ngridi_buffer_reserve(sim->ctx, &sim->position.max_speed, sizeof(cl_float));
+    cl_mem fastest;
+    if (status == NGRID_OK) status = ngridi_position_max_speed(sim, st, &fastest);
+    cl_float speed = 0.0f;
+    if (status == NGRID_OK)
+        NGRIDI_CL(sim->ctx, clEnqueueReadBuffer(sim->ctx->queue, fastest, CL_TRUE, 0, sizeof speed,
+                                                &speed, 0, NULL, NULL));
+    *per_step = speed * sim->fparam[NGRID_PARAM_TIME_STEP - 200] /
+                sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
+    return status;
+}

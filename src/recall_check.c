@@ -355,20 +355,6 @@ static int read_velocities(ngrid_sim *sim, check_scratch *s) {
     return NGRID_OK;
 }
 
-/* The largest speed of vel (by id), in R per step. */
-static double fastest_per_step(const ngrid_sim *sim, const float *vel) {
-    uint32_t dims = sim->dims;
-    double fastest2 = 0.0;
-    for (size_t i = 0; i < sim->particle_count; i++) {
-        double v2 = 0.0;
-        for (uint32_t a = 0; a < dims; a++)
-            v2 += (double)vel[i * dims + a] * vel[i * dims + a];
-        if (v2 > fastest2) fastest2 = v2;
-    }
-    return sqrt(fastest2) * sim->fparam[NGRID_PARAM_TIME_STEP - 200] /
-           sim->fparam[NGRID_PARAM_PARTICLE_RADIUS - 200];
-}
-
 /* Host-side failures carry no message of their own. */
 static int host_status(ngrid_sim *sim, int status) {
     if (status == NGRID_ERR_OUT_OF_MEMORY)
@@ -499,10 +485,11 @@ static uint32_t next_interval(const ngrid_sim *sim, const check_choice *pick, in
  * 0.72 R with a check every 10 steps). The completion lists every pair
  * within the skin of touching (completed_beyond; the skin at least what
  * two particles close in a step), and the next check comes before two at
- * the fastest one's speed, head-on, cover it (closing: in R per step). */
-static uint32_t hard_contact_interval(const ngrid_sim *sim, const check_choice *pick,
-                                      uint32_t interval, double skin, double closing) {
-    if (pick->fallback || !ngridi_hard_contacts(sim) || !(closing > 0.0)) return interval;
+ * the fastest one's speed, head-on, cover it (closing: in R per step; 0
+ * without hard contacts). */
+static uint32_t hard_contact_interval(const check_choice *pick, uint32_t interval, double skin,
+                                      double closing) {
+    if (pick->fallback || !(closing > 0.0)) return interval;
     double covered = floor(skin / closing);
     if (covered < 1.0) return 1;
     return covered < (double)interval ? (uint32_t)covered : interval;
@@ -614,10 +601,11 @@ int ngridi_check_run(ngrid_sim *sim) {
     double moved = status == NGRID_OK ? motion_since_last(sim, s.pos) : -1.0;
     double closing = 0.0, skin = NGRIDI_CHECK_SKIN; /* R per step, R */
     /* Hard contacts with a recall target (the completion runs): the skin
-     * from the fastest particle. */
+     * from the fastest particle (on the device: one float read back). */
     if (status == NGRID_OK && ngridi_hard_contacts(sim) && target > 0.0) {
-        status = read_velocities(sim, &s);
-        if (status == NGRID_OK) closing = 2.0 * fastest_per_step(sim, s.vel);
+        double fastest = 0.0;
+        status = ngridi_position_fastest(sim, &sim->state, &fastest);
+        closing = 2.0 * fastest;
         if (closing > skin) skin = closing;
     }
     /* With a recall target, the lattice in use is checked whole, on the
@@ -637,7 +625,7 @@ int ngridi_check_run(ngrid_sim *sim) {
             sim, host_part(sim, &s, valid && !on_device, current, shape, fresh, &fresh_table));
     if (status == NGRID_OK) {
         check_choice pick = choose(sim, valid, current, fresh_table);
-        if (pick.replace && !s.vel) status = read_velocities(sim, &s);
+        if (pick.replace) status = read_velocities(sim, &s);
         if (status == NGRID_OK && pick.replace)
             status = ngridi_ng_upload_placed(sim, s.pos, s.vel, shape, s.fresh_id_of_cell);
         if (status == NGRID_OK) status = ngridi_sim_set_window(sim, pick.window);
@@ -659,9 +647,8 @@ int ngridi_check_run(ngrid_sim *sim) {
                 hand_to_completion(sim, found, found_count, completed_beyond(sim, pick.window));
         if (status == NGRID_OK) {
             c->interval = hard_contact_interval(
-                sim, &pick,
-                next_interval(sim, &pick, was_fallback, window_before, moved, steps_since), skin,
-                closing);
+                &pick, next_interval(sim, &pick, was_fallback, window_before, moved, steps_since),
+                skin, closing);
             c->fallback = pick.fallback;
             c->calm = pick.calm;
             c->estimate = pick.estimate;
