@@ -3,8 +3,8 @@
  *
  * 1. List: the method's search, in list mode, records for each record the
  *    partners (record indices, this step's order) that may touch within the
- *    step: the closest approach of the pair's straight-line relative motion
- *    over dt comes within 2R + POSITION_MARGIN R. The test is symmetric in
+ *    step: apart now by less than 2R + POSITION_MARGIN R plus what the two
+ *    can travel in dt (position_may_touch). The test is symmetric in
  *    the pair, so if i lists j then j lists i. At most `cap` partners per
  *    record; the rest are dropped and counted in *overflow.
  * 2. Predict: v += g dt, global damping, speed clamp; x* = x + v dt.
@@ -43,11 +43,16 @@ inline float4 position_closest(float4 rel_pos, float4 rel_vel, ngridi_physics P)
     return rel_pos + motion * t;
 }
 
-/* Whether that approach comes within 2R + POSITION_MARGIN R. */
-inline int position_may_touch(float4 closest, ngridi_physics P) {
-    float reach = (2.0f + POSITION_MARGIN) * P.radius;
-    if (SHAPE(P) == NGRIDI_SHAPE_BOX) return boxes_within(closest, reach);
-    return dot_dims(closest, closest) < reach * reach;
+/* Whether the pair, rel_pos apart now, may come within 2R + POSITION_MARGIN
+ * R over the step however their paths bend: closer than that plus the
+ * distance both can travel (speeds |va| + |vb| times dt). Straight paths
+ * alone miss a pair that a wall or a third particle turns toward each
+ * other within the step (README, "Design notes": the injection, 0.34 R). */
+inline int position_may_touch(float4 rel_pos, float4 va, float4 vb, ngridi_physics P) {
+    float travel = (sqrt(dot_dims(va, va)) + sqrt(dot_dims(vb, vb))) * P.time_step;
+    float reach = (2.0f + POSITION_MARGIN) * P.radius + travel;
+    if (SHAPE(P) == NGRIDI_SHAPE_BOX) return boxes_within(rel_pos, reach);
+    return dot_dims(rel_pos, rel_pos) < reach * reach;
 }
 
 /* The squared closest approach of records c and j (the list's priority). */
@@ -67,9 +72,8 @@ inline void position_consider(__global const float4 *pos, __global const float4 
                               uint *touching, __global uint *overflow, ngridi_physics P) {
     float4 q = pos[j];
     if (record_id(q) >= P.particle_count) return;
-    float4 rel_pos = dims_mask(q - p);
-    float4 closest = position_closest(rel_pos, dims_mask(vel[j] - v), P);
-    if (!position_may_touch(closest, P)) return;
+    float4 rel_pos = dims_mask(q - p), vj = dims_mask(vel[j]);
+    if (!position_may_touch(rel_pos, dims_mask(v), vj, P)) return;
     float4 n;
     float dist;
     if (shape_contact(rel_pos, 2.0f * P.radius, record_id(p), record_id(q), &n, &dist, P))
@@ -89,6 +93,7 @@ inline void position_consider(__global const float4 *pos, __global const float4 
             far = k;
         }
     }
+    float4 closest = position_closest(rel_pos, vj - dims_mask(v), P);
     if (dot_dims(closest, closest) < far_key) mine[far] = j;
 }
 
@@ -317,15 +322,31 @@ inline float4 position_bounds(float4 x, uint id, ngridi_physics P) {
  * iterations instead of a column height's. Record a's share of the pair's
  * correction, times 2 (1 for a level pair, or without gravity): a logistic
  * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
- * minus it, so the pair's corrections still sum to the projection. */
+ * minus it, so the pair's corrections still sum to the projection.
+ *
+ * Only for pairs at rest against each other: the share fades to 1 (equal
+ * masses) as the pair's closing over the substep (closing, the predicted
+ * velocities' along the normal times dt) reaches POSITION_IMPACT R. An
+ * impact scaled by height makes the lower particle the heavier, so it
+ * keeps its speed and hands it on up: in the injection every fast
+ * particle ended moving up at ~2x the injected speed, and the particles it
+ * pressed against the ceiling were pushed sideways into one another
+ * (measured: README, "Design notes", the injection). */
 #ifndef POSITION_SHOCK
 #define POSITION_SHOCK 3.0f
 #endif
-inline float position_share(float4 a, float4 b, ngridi_physics P) {
+#ifndef POSITION_IMPACT
+#define POSITION_IMPACT 0.005f
+#endif
+inline float position_share(float4 a, float4 b, float4 va, float4 vb, ngridi_physics P) {
     if (!HAS_GRAVITY(P)) return 1.0f;
     float4 g = dims_mask((float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f));
-    float up = -dot_dims(dims_mask(a - b), g) / sqrt(dot_dims(g, g)); /* a above b */
-    return 2.0f / (1.0f + exp(-POSITION_SHOCK * up / (2.0f * P.radius)));
+    float4 down = g / sqrt(dot_dims(g, g));
+    float up = -dot_dims(dims_mask(a - b), down); /* a above b */
+    float rise = -dot_dims(up > 0.0f ? vb : va, down) * P.time_step; /* the lower one's */
+    float rest = clamp(1.0f - rise / (POSITION_IMPACT * P.radius), 0.0f, 1.0f);
+    float scaled = 2.0f / (1.0f + exp(-POSITION_SHOCK * up / (2.0f * P.radius)));
+    return 1.0f + (scaled - 1.0f) * rest;
 }
 
 /* The share of a unit push d that record y can take: 1 less the squares
@@ -369,8 +390,9 @@ inline float position_target(float start, ngridi_physics P) {
  * omega the relaxation of the averaged correction; to_contact: targets 2R
  * (the stabilizing pass, and a compliant solve, whose overlap is the
  * spring's), else position_target; first: the pass's first iteration (its
- * lambdas start at 0). */
-__kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *pred_in,
+ * lambdas start at 0); vel: the predicted velocities (position_share). */
+__kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *vel,
+                                     __global const float4 *pred_in,
                                      __global float4 *pred_out, __global const uint *list,
                                      __global const uint *list_len, __global float *lambda,
                                      uint cap, uint cells, float compliance_dt2, float omega,
@@ -383,7 +405,7 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
         pred_out[c] = x;
         return;
     }
-    float4 x0 = pos[c], correction = (float4)(0.0f);
+    float4 x0 = pos[c], v = vel[c], correction = (float4)(0.0f);
     float contact = 2.0f * P.radius;
     uint active = 0, len = list_len[c];
     for (uint k = 0; k < len; k++) {
@@ -403,7 +425,7 @@ __kernel void ngrid_position_iterate(__global const float4 *pos, __global const 
          * pressed onto one is then separated by the free particle alone,
          * instead of losing the blocked one's share each iteration (under
          * a ceiling the upper one's share is ~1.9 of 2). */
-        float share = position_share(x, q, P);
+        float share = position_share(x, q, v, vel[j], P);
         float w = share * position_free(x, -n, P) + (2.0f - share) * position_free(q, n, P);
         if (!(w > POSITION_MIN_WEIGHT)) continue;
         float next = fmax(lam + (-violation - compliance_dt2 * lam) / (w + compliance_dt2), 0.0f);

@@ -77,10 +77,10 @@ static int iterate(ngrid_sim *sim, cl_uint to_contact, int64_t iterations, int f
     int in = from, out = a;
     for (int64_t i = 0; i < iterations; i++) {
         cl_uint first = i == 0;
-        cl_int err = clSetKernelArg(k, 1, sizeof(cl_mem), &pred[in]);
-        err |= clSetKernelArg(k, 2, sizeof(cl_mem), &pred[out]);
-        err |= clSetKernelArg(k, 10, sizeof to_contact, &to_contact);
-        err |= clSetKernelArg(k, 11, sizeof first, &first);
+        cl_int err = clSetKernelArg(k, 2, sizeof(cl_mem), &pred[in]);
+        err |= clSetKernelArg(k, 3, sizeof(cl_mem), &pred[out]);
+        err |= clSetKernelArg(k, 11, sizeof to_contact, &to_contact);
+        err |= clSetKernelArg(k, 12, sizeof first, &first);
         NGRIDI_CL(sim->ctx, err);
         int status = ngridi_enqueue(sim, k, sim->cells, 0, NGRID_PHASE_INTEGRATE);
         if (status != NGRID_OK) return status;
@@ -100,14 +100,15 @@ static int iterate_args(ngrid_sim *sim, ngridi_state *st, const ngridi_physics *
     cl_float compliance = (cl_float)(sim->fparam[NGRID_PARAM_COMPLIANCE - 200] / (dt * dt));
     cl_float omega = POSITION_OMEGA;
     cl_int err = clSetKernelArg(k, 0, sizeof(cl_mem), &st->pos[st->cur]);
-    err |= clSetKernelArg(k, 3, sizeof(cl_mem), &ps->list);
-    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list_len);
-    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->lambda);
-    err |= clSetKernelArg(k, 6, sizeof cap, &cap);
-    err |= clSetKernelArg(k, 7, sizeof cells, &cells);
-    err |= clSetKernelArg(k, 8, sizeof compliance, &compliance);
-    err |= clSetKernelArg(k, 9, sizeof omega, &omega);
-    err |= clSetKernelArg(k, 12, sizeof *phys, phys);
+    err |= clSetKernelArg(k, 1, sizeof(cl_mem), &st->vel[st->cur]);
+    err |= clSetKernelArg(k, 4, sizeof(cl_mem), &ps->list);
+    err |= clSetKernelArg(k, 5, sizeof(cl_mem), &ps->list_len);
+    err |= clSetKernelArg(k, 6, sizeof(cl_mem), &ps->lambda);
+    err |= clSetKernelArg(k, 7, sizeof cap, &cap);
+    err |= clSetKernelArg(k, 8, sizeof cells, &cells);
+    err |= clSetKernelArg(k, 9, sizeof compliance, &compliance);
+    err |= clSetKernelArg(k, 10, sizeof omega, &omega);
+    err |= clSetKernelArg(k, 13, sizeof *phys, phys);
     NGRIDI_CL(sim->ctx, err);
     return NGRID_OK;
 }

@@ -185,11 +185,12 @@ static void test_head_on_impact(void **state) {
 
 /* Two particles at IMPACT_SPEED toward the +x wall, the follower
  * FOLLOW_GAP R behind, the leader 4 R from where it touches the wall:
- * their relative motion is 0, so a list taken once at the step's start
- * has not got the pair when the wall stops the leader within the step
- * and the follower lands on it. With substeps (the default) each one
- * lists anew; one list per step (MAX_SUBSTEPS 1) lets it through. The
- * largest overlap over FOLLOW_STEPS steps, in R. */
+ * their relative motion is 0, so straight paths alone never bring the pair
+ * within the list's 2.25 R, yet the wall stops the leader within the step
+ * and the follower lands on it. Substeps (the default) list anew; the
+ * list's reach also grows by the pair's travel (POSITION_DEFLECT), which
+ * covers it with one list per step (MAX_SUBSTEPS 1; 2 R of overlap before
+ * that reach). The largest overlap over FOLLOW_STEPS steps, in R. */
 #define FOLLOW_GAP 2.42
 #define FOLLOW_STEPS 4
 static double follower_overlap(ngrid_context *ctx, int method, int64_t max_substeps) {
@@ -221,11 +222,10 @@ static void test_follower_substeps(void **state) {
         printf("  follower at a wall, %s: max overlap %.4f R with substeps, %.4f R with one "
                "list per step\n",
                method_name(methods[m]), substepped, once);
-        if (!(substepped < 0.05))
-            fail_msg("%s: the follower overlaps its leader by %.4f R with substeps",
-                     method_name(methods[m]), substepped);
-        /* The case is a real one: without substeps the pair goes unlisted. */
-        assert_true(once > 0.5);
+        if (!(substepped < 0.05) || !(once < 0.05))
+            fail_msg("%s: the follower overlaps its leader by %.4f R with substeps, %.4f R "
+                     "with one list per step",
+                     method_name(methods[m]), substepped, once);
     }
 }
 
@@ -364,11 +364,41 @@ static ngrid_sim *stress_sim(ngrid_context *ctx, uint32_t dims, int method, int 
     return sim;
 }
 
+/* The stress injection's velocities, 5 x 2R/dt: even ids toward their
+ * nearest wall, odd ids toward the box centre (so across one another). */
+#define INJECTION_SPEED 5.0 /* x 2R/dt */
+static void inject(ngrid_context *ctx, ngrid_sim *sim, uint32_t n, uint32_t dims) {
+    double dt = 0.0, b = 0.0;
+    NGT_OK(ctx, ngrid_sim_get_param_f(sim, NGRID_PARAM_TIME_STEP, &dt));
+    NGT_OK(ctx, ngrid_sim_get_param_f(sim, NGRID_PARAM_BOX_MAX, &b));
+    const float speed = (float)(INJECTION_SPEED * 2.0 * ngt_radius(sim) / dt);
+    float *pos = ngt_alloc(sizeof(float) * n * dims), *vel = ngt_alloc(sizeof(float) * n * dims);
+    NGT_OK(ctx, ngrid_sim_read_state(sim, pos, NULL, n));
+    for (uint32_t i = 0; i < n; i++) {
+        const float *p = pos + (size_t)i * dims;
+        float *v = vel + (size_t)i * dims;
+        double len = 0.0, gap = INFINITY;
+        uint32_t wall = 0;
+        for (uint32_t a = 0; a < dims; a++) {
+            len += (double)p[a] * p[a];
+            if (b - fabs(p[a]) < gap) gap = b - fabs(p[a]), wall = a;
+        }
+        for (uint32_t a = 0; a < dims; a++)
+            v[a] = i % 2 == 0 ? (a == wall ? copysignf(speed, p[a]) : 0.0f)
+                              : (float)(-speed * p[a] / sqrt(len));
+    }
+    NGT_OK(ctx, ngrid_sim_write_state(sim, pos, vel, n));
+    free(pos);
+    free(vel);
+}
+
 /* The stress rows' targets, short: on the exact uniform grid (the stress
  * default) the long run for 1,000 steps (the collapse and its settling;
- * the full row runs --long-steps) and the dam; the dam on the neighborhood
- * grid too (the stress's dam row). The injection row fails its target
- * (README, "Design notes"): it is not here. */
+ * the full row runs --long-steps), the dam and the injection's first
+ * INJECTION_STEPS steps, every step (its deepest overlaps come in steps
+ * 1-40, while the fast particles land); the dam on the neighborhood grid
+ * too (the stress's dam row). */
+#define INJECTION_STEPS 60
 static void test_stress_rows_short(void **state) {
     ngrid_context *ctx = ngt_ctx(state);
     ngrid_sim *sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_PAPER);
@@ -376,6 +406,10 @@ static void test_stress_rows_short(void **state) {
     ngrid_sim_destroy(sim);
     sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_DAM);
     watch_penetration(ctx, sim, 1000, 5, 0.25, "dam, 3D, 4096, ug");
+    ngrid_sim_destroy(sim);
+    sim = stress_sim(ctx, 3, NGRID_METHOD_UNIFORM_GRID, NGRID_SCENE_RANDOM);
+    inject(ctx, sim, STRESS_PARTICLES, 3);
+    watch_penetration(ctx, sim, INJECTION_STEPS, 1, 0.25, "injection, 3D, 4096, ug");
     ngrid_sim_destroy(sim);
     /* The window's path (no timed fallback to the uniform grid): every near
      * pair is completed, and checked again before it can close
