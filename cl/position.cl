@@ -324,9 +324,9 @@ inline float4 position_bounds(float4 x, uint id, ngridi_physics P) {
  * of their height difference in units of 2R / POSITION_SHOCK; b's is 2
  * minus it, so the pair's corrections still sum to the projection.
  *
- * Only for pairs at rest against each other: the share fades to 1 (equal
- * masses) as the pair's closing over the substep (closing, the predicted
- * velocities' along the normal times dt) reaches POSITION_IMPACT R. An
+ * Only for pairs that rest on their lower particle: the share fades to 1
+ * (equal masses) as the lower one's rise over the substep (its predicted
+ * velocity against gravity times dt) reaches POSITION_IMPACT R. An
  * impact scaled by height makes the lower particle the heavier, so it
  * keeps its speed and hands it on up: in the injection every fast
  * particle ended moving up at ~2x the injected speed, and the particles it
@@ -342,7 +342,7 @@ inline float position_share(float4 a, float4 b, float4 va, float4 vb, ngridi_phy
     if (!HAS_GRAVITY(P)) return 1.0f;
     float4 g = dims_mask((float4)(P.gravity[0], P.gravity[1], P.gravity[2], 0.0f));
     float4 down = g / sqrt(dot_dims(g, g));
-    float up = -dot_dims(dims_mask(a - b), down); /* a above b */
+    float up = -dot_dims(dims_mask(a - b), down);                    /* a above b */
     float rise = -dot_dims(up > 0.0f ? vb : va, down) * P.time_step; /* the lower one's */
     float rest = clamp(1.0f - rise / (POSITION_IMPACT * P.radius), 0.0f, 1.0f);
     float scaled = 2.0f / (1.0f + exp(-POSITION_SHOCK * up / (2.0f * P.radius)));
@@ -392,11 +392,11 @@ inline float position_target(float start, ngridi_physics P) {
  * spring's), else position_target; first: the pass's first iteration (its
  * lambdas start at 0); vel: the predicted velocities (position_share). */
 __kernel void ngrid_position_iterate(__global const float4 *pos, __global const float4 *vel,
-                                     __global const float4 *pred_in,
-                                     __global float4 *pred_out, __global const uint *list,
-                                     __global const uint *list_len, __global float *lambda,
-                                     uint cap, uint cells, float compliance_dt2, float omega,
-                                     uint to_contact, uint first, ngridi_physics P) {
+                                     __global const float4 *pred_in, __global float4 *pred_out,
+                                     __global const uint *list, __global const uint *list_len,
+                                     __global float *lambda, uint cap, uint cells,
+                                     float compliance_dt2, float omega, uint to_contact, uint first,
+                                     ngridi_physics P) {
     uint c = get_global_id(0);
     if (c >= cells) return;
     float4 x = pred_in[c];

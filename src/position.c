@@ -160,9 +160,10 @@ static int substep(ngrid_sim *sim, ngridi_state *st, int method) {
     return status;
 }
 
-/* Most of R the fastest particle moves in one substep: the list follows
- * straight paths over a substep, so a contact met after a deflection within
- * it goes unlisted (measured: README, "Design notes", the injection). */
+/* Most of R the fastest particle moves in one substep. The list reaches
+ * what a pair can travel, but one solve per fast step cannot hold it: the
+ * injection's step 1 left 1.79 R with one substep, 0.009 R with 16
+ * (measured: data/bench/NOTES.md, "2026-12-20"). */
 #define SUBSTEP_TRAVEL 0.25
 
 /* Substeps for this step: ceil(fastest speed * dt / (SUBSTEP_TRAVEL R)),

@@ -12,10 +12,10 @@
  *   converged explicit (SYMPLECTIC_EULER, dt = 1/512) trajectory after the
  *   bounce, within POSITION_PAIR_TOLERANCE, and its error shrinks with dt.
  * - The stress rows' short versions: the 3D paper scene's long run
- *   (penetration < 0.1 R) and the dam (< 0.25 R), 0 non-finite and 0
- *   escaped.
+ *   (penetration < 0.1 R), the dam and the injection's first steps
+ *   (< 0.25 R), 0 non-finite and 0 escaped.
  * - A follower behind a leader that a wall stops within the step does not
- *   land on it: substeps list the pair anew (one list per step does not).
+ *   land on it, with substeps and with one list per step.
  * - A pair at rest pressed onto the ceiling or under the collider (the
  *   upper one on the surface, the lower overlapping it by 1 R) is apart
  *   within 0.05 R after one step: the blocked share goes to the free one.
@@ -188,7 +188,7 @@ static void test_head_on_impact(void **state) {
  * their relative motion is 0, so straight paths alone never bring the pair
  * within the list's 2.25 R, yet the wall stops the leader within the step
  * and the follower lands on it. Substeps (the default) list anew; the
- * list's reach also grows by the pair's travel (POSITION_DEFLECT), which
+ * list's reach also grows by the pair's travel (position_may_touch), which
  * covers it with one list per step (MAX_SUBSTEPS 1; 2 R of overlap before
  * that reach). The largest overlap over FOLLOW_STEPS steps, in R. */
 #define FOLLOW_GAP 2.42
